@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.16)
+# C is needed too: VTK's CMake config looks for MPI's C target.
+project(DOR VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(DOR_BUILD_GUI "Build the Qt/VTK inspection tool" ON)
+option(DOR_BUILD_TESTS "Build the tests" ON)
+option(DOR_BUILD_BENCH "Build the benchmarks" ON)
+
+# Our own targets get warnings; third-party headers are included as SYSTEM.
+set(DOR_WARNINGS -Wall -Wextra)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search octree filters sample_consensus segmentation registration features)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(core)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/sim/CMakeLists.txt)
+  add_subdirectory(core/sim)
+endif()
+if(DOR_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ui/CMakeLists.txt)
+  add_subdirectory(ui)
+endif()
+add_subdirectory(app)
+
+if(DOR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(DOR_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

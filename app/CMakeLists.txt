@@ -1,0 +1,19 @@
+add_executable(dor
+  dor/main.cpp
+  dor/RunCommand.cpp
+  dor/EvalCommand.cpp
+  dor/ParamsCommand.cpp
+  dor/InputOptions.cpp
+)
+target_include_directories(dor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(dor PRIVATE ${DOR_WARNINGS})
+target_link_libraries(dor PRIVATE dor_core CLI11::CLI11)
+if(TARGET dor_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dor/DemoCommand.cpp)
+  target_sources(dor PRIVATE dor/DemoCommand.cpp)
+  target_link_libraries(dor PRIVATE dor_sim)
+  target_compile_definitions(dor PRIVATE DOR_HAVE_DEMO)
+endif()
+
+if(DOR_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
+  add_subdirectory(gui)
+endif()

@@ -1,0 +1,20 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "dor/core/Inputs.hpp"
+#include "dor/core/Params.hpp"
+
+// The input options shared by `dor run` and `dor-gui --headless`.
+struct InputOptions {
+  dor::InputSpec spec;
+  std::vector<std::size_t> pair;  // --pair I J
+  std::string sensorOrigin;       // "X,Y,Z"
+  std::string paramsFile;
+
+  void addTo(CLI::App& app);
+  // Checks the combination and fills `spec`; throws std::runtime_error on a bad one.
+  dor::InputSpec resolve() const;
+  dor::PipelineParams params() const;
+};

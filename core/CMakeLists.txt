@@ -1,0 +1,17 @@
+# dor_core: the pipeline. PCL, Eigen and small libraries only; never Qt or VTK.
+add_library(dor_core STATIC
+  src/Params.cpp
+  src/PointCloudIO.cpp
+  src/Transforms.cpp
+  src/Kitti.cpp
+  src/Stages.cpp
+  src/Pipeline.cpp
+  src/Report.cpp
+  src/Inputs.cpp
+  src/Evaluation.cpp
+)
+target_include_directories(dor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(dor_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
+target_compile_definitions(dor_core PUBLIC ${PCL_DEFINITIONS})
+target_compile_options(dor_core PRIVATE ${DOR_WARNINGS})
+target_link_libraries(dor_core PUBLIC Eigen3::Eigen ${PCL_LIBRARIES} nlohmann_json::nlohmann_json Threads::Threads)

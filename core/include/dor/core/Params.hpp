@@ -1,0 +1,77 @@
+#pragma once
+
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+namespace dor {
+
+// Every pipeline parameter, grouped by stage. Each stage receives only its own group.
+// Units and valid ranges are given next to each field; PipelineParams::validate() checks them.
+
+struct OutlierParams {
+  bool enabled = true;
+  int k = 16;                  // neighbours for the mean distance, [1, 200]
+  double stddev_mul = 3.0;     // points beyond mean + mul * stddev are noise, [0.1, 20]
+};
+
+struct GroundParams {
+  bool enabled = true;
+  double distance_threshold = 0.20;  // m, inlier distance to the plane, [0.01, 2]
+  int max_iterations = 300;          // RANSAC iterations per plane, [1, 100000]
+  int max_planes = 3;                // planes removed one after another, [0, 20]
+  int min_plane_points = 2000;       // a smaller plane is not removed, [3, 1e7]
+  bool horizontal_only = true;       // only planes near-perpendicular to the up axis (keeps walls)
+  double max_tilt_deg = 12.0;        // deg, allowed angle between plane normal and up, [0, 90]
+  double cell_size = 0.0;            // m, fit planes per cell of this size (0: whole cloud), [0, 1000]
+};
+
+struct ClusterParams {
+  double tolerance = 0.5;  // m, neighbour distance within a cluster, [0.01, 10]
+  int min_size = 10;       // points, smaller clusters are noise, [1, 1e7]
+  int max_size = 50000;    // points, [1, 1e7]; must be >= min_size
+};
+
+struct ChangeParams {
+  double octree_resolution = 0.3;  // m, leaf size of the change-detection octree, [0.01, 10]
+  bool neighbour_voxels = true;    // a leaf counts as occupied when a face/edge neighbour is
+  double max_range = 0.0;          // m, points beyond are not judged (0: no limit), [0, 1000]
+};
+
+struct DecisionParams {
+  double displaced_share = 0.5;  // share of a cluster's points in leaves the other frame left
+                                 // empty at which it is dynamic, [0, 1]
+  int min_cluster_points = 10;   // points, smaller clusters are never removed, [1, 1e7]
+};
+
+struct PipelineParams {
+  OutlierParams outliers;
+  GroundParams ground;
+  ClusterParams cluster;
+  ChangeParams change;
+  DecisionParams decision;
+  bool keep_noise = true;  // noise points stay in the static scene
+
+  // Readable messages, one per problem, naming the key ("cluster.min_size ..."); empty when valid.
+  std::vector<std::string> validate() const;
+};
+
+// JSON mirrors the struct: {"outliers": {"k": 16, ...}, ..., "keep_noise": true}.
+nlohmann::json toJson(const PipelineParams& params);
+// Starts from `base` and overrides the keys present. Throws std::invalid_argument naming the key
+// for unknown keys, wrong types and values out of range.
+PipelineParams paramsFromJson(const nlohmann::json& json, const PipelineParams& base = {});
+PipelineParams loadParamsFile(const std::string& path);
+
+// A flat description of every numeric parameter ("group.key"), for front ends that list them.
+struct ParamInfo {
+  std::string key;  // "cluster.tolerance"
+  enum class Type { Bool, Int, Double } type;
+  double min, max;
+  std::string unit;
+};
+const std::vector<ParamInfo>& paramInfos();
+double getParam(const PipelineParams& params, const std::string& key);
+void setParam(PipelineParams& params, const std::string& key, double value);
+
+}  // namespace dor

@@ -1,0 +1,91 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "dor/core/Frame.hpp"
+#include "dor/core/Params.hpp"
+#include "dor/core/Progress.hpp"
+
+namespace dor {
+
+enum class PointLabel : std::uint8_t { Static = 0, Ground = 1, Noise = 2, Dynamic = 3 };
+const char* labelName(PointLabel label);
+
+// Two frames and the transform that brings B into A's frame.
+struct FramePair {
+  Frame a, b;
+  Eigen::Matrix4d b_to_a = Eigen::Matrix4d::Identity();
+  std::vector<std::string> warnings;  // from assembling the pair (e.g. identity transform used)
+};
+
+struct Cluster {
+  int id = -1;     // unique over both frames
+  int frame = 0;   // 0: A, 1: B
+  std::vector<int> indices;  // ORIGINAL point indices in that frame's input
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  // m, in A's frame
+  Eigen::Vector3f min = Eigen::Vector3f::Zero(), max = Eigen::Vector3f::Zero();
+  float range = 0;          // m, centroid distance from A's sensor origin
+  int judged = 0;           // points the change detection looked at
+  int displaced = 0;        // of those, in leaves the other frame leaves empty
+  double displaced_share = 0;
+  bool dynamic = false;
+  std::string reason;       // why it was (not) removed, for reports and the GUI
+};
+
+struct FrameLabels {
+  std::vector<std::uint8_t> labels;  // PointLabel per ORIGINAL point
+  std::vector<int> cluster;          // cluster id per ORIGINAL point, -1 for none
+};
+
+struct StageStats {
+  std::string name;
+  double ms = 0;
+  std::size_t points_a = 0, points_b = 0;  // points left after the stage
+};
+
+struct PipelineResult {
+  FrameLabels a, b;
+  std::vector<Cluster> clusters;
+  std::vector<StageStats> stages;
+  std::vector<std::string> warnings;
+  Eigen::Matrix4d b_to_a = Eigen::Matrix4d::Identity();
+  Cloud::Ptr b_in_a;  // every point of B, motion-compensated into A's frame, original order
+
+  std::size_t count(const FrameLabels& f, PointLabel label) const;
+  // The static scene of A (every non-dynamic point, noise unless keep_noise is off) and the rest.
+  Cloud::Ptr staticScene(const Frame& a, bool keepNoise) const;
+  Cloud::Ptr removedPoints(const Frame& a, bool keepNoise) const;
+};
+
+// The one entry point: a frame pair and parameters in, a result out. Throws
+// std::invalid_argument when the parameters do not validate.
+PipelineResult runPipeline(const FramePair& pair, const PipelineParams& params,
+                           ProgressObserver* progress = nullptr);
+
+// The same pipeline, keeping each stage's output so that a parameter change recomputes only
+// the stages downstream of it (used by the GUI for live tuning).
+class IncrementalPipeline {
+ public:
+  static constexpr std::array<const char*, 6> kStages = {"motion", "outliers", "ground",
+                                                         "clusters", "change", "decision"};
+  explicit IncrementalPipeline(std::shared_ptr<const FramePair> pair);
+  ~IncrementalPipeline();
+  IncrementalPipeline(IncrementalPipeline&&) noexcept;
+  IncrementalPipeline& operator=(IncrementalPipeline&&) noexcept;
+
+  PipelineResult run(const PipelineParams& params, ProgressObserver* progress = nullptr);
+  // Stages the last run() recomputed, in order.
+  const std::vector<std::string>& lastRecomputed() const;
+  const FramePair& pair() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace dor

@@ -1,0 +1,244 @@
+#include "dor/core/Pipeline.hpp"
+
+#include <pcl/common/point_tests.h>
+
+#include <algorithm>
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+
+#include "dor/core/Stages.hpp"
+
+namespace dor {
+
+const char* labelName(PointLabel label) {
+  switch (label) {
+    case PointLabel::Static: return "static";
+    case PointLabel::Ground: return "ground";
+    case PointLabel::Noise: return "noise";
+    case PointLabel::Dynamic: return "dynamic";
+  }
+  return "?";
+}
+
+std::size_t PipelineResult::count(const FrameLabels& f, PointLabel label) const {
+  return static_cast<std::size_t>(std::count(f.labels.begin(), f.labels.end(), static_cast<std::uint8_t>(label)));
+}
+
+namespace {
+
+Cloud::Ptr selectByLabel(const Frame& a, const FrameLabels& labels, bool wantStatic, bool keepNoise) {
+  auto out = std::make_shared<Cloud>();
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const auto label = static_cast<PointLabel>(labels.labels[i]);
+    const bool removed = label == PointLabel::Dynamic || (!keepNoise && label == PointLabel::Noise);
+    if (removed != wantStatic && pcl::isFinite((*a.cloud)[i])) out->push_back((*a.cloud)[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+Cloud::Ptr PipelineResult::staticScene(const Frame& a, bool keepNoise) const {
+  return selectByLabel(a, this->a, true, keepNoise);
+}
+
+Cloud::Ptr PipelineResult::removedPoints(const Frame& a, bool keepNoise) const {
+  return selectByLabel(a, this->a, false, keepNoise);
+}
+
+// Per-frame output of each stage, in the working cloud's indices (= original indices, since the
+// working cloud keeps every input point; non-finite ones are never selected).
+struct FrameStages {
+  Cloud::Ptr cloud;  // in A's frame
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();
+  Indices finite;
+  OutlierResult outliers;
+  GroundResult ground;
+  std::vector<Indices> clusters;
+  std::vector<Occupancy> occupancy;  // per point of `ground.rest`, index by position
+};
+
+struct IncrementalPipeline::State {
+  std::shared_ptr<const FramePair> pair;
+  std::array<FrameStages, 2> frames;
+  std::optional<PipelineParams> done;  // parameters the cached stages were computed with
+  int validStages = 0;                 // stages [0, validStages) are cached
+  std::vector<StageStats> stats = std::vector<StageStats>(kStages.size());
+  std::vector<std::string> recomputed;
+  std::vector<std::string> stageWarnings;
+};
+
+IncrementalPipeline::IncrementalPipeline(std::shared_ptr<const FramePair> pair)
+    : state_(std::make_unique<State>()) {
+  state_->pair = std::move(pair);
+}
+IncrementalPipeline::~IncrementalPipeline() = default;
+IncrementalPipeline::IncrementalPipeline(IncrementalPipeline&&) noexcept = default;
+IncrementalPipeline& IncrementalPipeline::operator=(IncrementalPipeline&&) noexcept = default;
+
+const std::vector<std::string>& IncrementalPipeline::lastRecomputed() const { return state_->recomputed; }
+const FramePair& IncrementalPipeline::pair() const { return *state_->pair; }
+
+namespace {
+
+// First stage whose own parameter group changed; stages before it can be reused.
+int firstChangedStage(const PipelineParams& before, const PipelineParams& after) {
+  const auto a = toJson(before), b = toJson(after);
+  if (a["outliers"] != b["outliers"]) return 1;
+  if (a["ground"] != b["ground"]) return 2;
+  if (a["cluster"] != b["cluster"]) return 3;
+  if (a["change"] != b["change"]) return 4;
+  if (a != b) return 5;
+  return static_cast<int>(IncrementalPipeline::kStages.size());
+}
+
+template <typename F>
+double timed(F&& f) {
+  const auto start = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressObserver* progress) {
+  const auto problems = params.validate();
+  if (!problems.empty()) throw std::invalid_argument(problems.front());
+  State& s = *state_;
+  const FramePair& pair = *s.pair;
+  int start = s.done ? std::min(s.validStages, firstChangedStage(*s.done, params)) : 0;
+  s.recomputed.clear();
+  // Invalidate first: a cancelled run leaves only what is consistent.
+  s.validStages = start;
+  s.done = params;
+
+  auto stage = [&](int index, auto&& body) {
+    if (index < start) return;
+    if (progress) {
+      if (progress->cancelRequested()) throw Cancelled{};
+      progress->stageStarted(kStages[static_cast<std::size_t>(index)]);
+    }
+    StageStats& st = s.stats[static_cast<std::size_t>(index)];
+    st.name = kStages[static_cast<std::size_t>(index)];
+    st.ms = timed(body);
+    s.recomputed.push_back(st.name);
+    s.validStages = index + 1;
+  };
+  auto& A = s.frames[0];
+  auto& B = s.frames[1];
+
+  stage(0, [&] {
+    A.cloud = pair.a.cloud;
+    A.origin = pair.a.sensor_origin;
+    B.cloud = transformCloud(*pair.b.cloud, pair.b_to_a);
+    B.origin = (pair.b_to_a * pair.b.sensor_origin.cast<double>().homogeneous()).head<3>().cast<float>();
+    A.finite = finiteIndices(*A.cloud);
+    B.finite = finiteIndices(*B.cloud);
+    s.stats[0].points_a = A.finite.size();
+    s.stats[0].points_b = B.finite.size();
+  });
+  stage(1, [&] {
+    for (auto* f : {&A, &B}) f->outliers = removeOutliers(*f->cloud, f->finite, params.outliers);
+    s.stats[1].points_a = A.outliers.inliers.size();
+    s.stats[1].points_b = B.outliers.inliers.size();
+  });
+  stage(2, [&] {
+    // The up axis of each frame in A's coordinates.
+    const Eigen::Vector3f upB = (pair.b_to_a.topLeftCorner<3, 3>() * Eigen::Vector3d::UnitZ()).cast<float>();
+    A.ground = removeGround(*A.cloud, A.outliers.inliers, params.ground, Eigen::Vector3f::UnitZ());
+    B.ground = removeGround(*B.cloud, B.outliers.inliers, params.ground, upB);
+    s.stats[2].points_a = A.ground.rest.size();
+    s.stats[2].points_b = B.ground.rest.size();
+  });
+  stage(3, [&] {
+    for (auto* f : {&A, &B}) f->clusters = extractClusters(*f->cloud, f->ground.rest, params.cluster);
+    s.stats[3].points_a = A.clusters.size();
+    s.stats[3].points_b = B.clusters.size();
+  });
+  stage(4, [&] {
+    // Each frame's non-ground points against everything the other frame saw (ground included).
+    A.occupancy = detectChange(*A.cloud, A.ground.rest, *B.cloud, B.outliers.inliers, params.change, A.origin);
+    B.occupancy = detectChange(*B.cloud, B.ground.rest, *A.cloud, A.outliers.inliers, params.change, A.origin);
+    auto displaced = [](const std::vector<Occupancy>& o) {
+      return static_cast<std::size_t>(std::count(o.begin(), o.end(), Occupancy::Displaced));
+    };
+    s.stats[4].points_a = displaced(A.occupancy);
+    s.stats[4].points_b = displaced(B.occupancy);
+  });
+
+  PipelineResult result;
+  stage(5, [] {});  // timed below; the decision is cheap and always rebuilt into the result
+  const double decisionMs = timed([&] {
+    int nextId = 0;
+    for (int f = 0; f < 2; ++f) {
+      const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
+      FrameLabels& out = f == 0 ? result.a : result.b;
+      const std::size_t n = f == 0 ? pair.a.size() : pair.b.size();
+      out.labels.assign(n, static_cast<std::uint8_t>(PointLabel::Noise));
+      out.cluster.assign(n, -1);
+      // Working position of each non-ground point, to find its occupancy.
+      std::vector<int> restPos(n, -1);
+      for (std::size_t k = 0; k < fs.ground.rest.size(); ++k) restPos[static_cast<std::size_t>(fs.ground.rest[k])] = static_cast<int>(k);
+      for (int i : fs.ground.ground) out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Ground);
+      for (const Indices& members : fs.clusters) {
+        Cluster c;
+        c.id = nextId++;
+        c.frame = f;
+        c.indices = members;
+        c.min = Eigen::Vector3f::Constant(INFINITY);
+        c.max = Eigen::Vector3f::Constant(-INFINITY);
+        for (int i : members) {
+          const Eigen::Vector3f p = (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap();
+          c.centroid += p;
+          c.min = c.min.cwiseMin(p);
+          c.max = c.max.cwiseMax(p);
+          const Occupancy o = fs.occupancy[static_cast<std::size_t>(restPos[static_cast<std::size_t>(i)])];
+          if (o != Occupancy::NotJudged) ++c.judged;
+          if (o == Occupancy::Displaced) ++c.displaced;
+        }
+        c.centroid /= static_cast<float>(members.size());
+        c.range = (c.centroid - A.origin).norm();
+        c.displaced_share = c.judged > 0 ? static_cast<double>(c.displaced) / c.judged : 0.0;
+        if (static_cast<int>(members.size()) < params.decision.min_cluster_points) {
+          c.reason = "too small to judge";
+        } else if (c.judged == 0) {
+          c.reason = "out of range";
+        } else if (c.displaced_share >= params.decision.displaced_share) {
+          c.dynamic = true;
+          c.reason = "displaced share " + std::to_string(static_cast<int>(std::lround(100 * c.displaced_share))) +
+                     "% >= threshold";
+        } else {
+          c.reason = "displaced share below threshold";
+        }
+        const auto label = static_cast<std::uint8_t>(c.dynamic ? PointLabel::Dynamic : PointLabel::Static);
+        for (int i : members) {
+          out.labels[static_cast<std::size_t>(i)] = label;
+          out.cluster[static_cast<std::size_t>(i)] = c.id;
+        }
+        result.clusters.push_back(std::move(c));
+      }
+    }
+  });
+  s.stats[5].name = kStages[5];
+  s.stats[5].ms = decisionMs;
+  s.stats[5].points_a = result.count(result.a, PointLabel::Dynamic);
+  s.stats[5].points_b = result.count(result.b, PointLabel::Dynamic);
+  if (s.recomputed.empty() || s.recomputed.back() != kStages[5]) s.recomputed.push_back(kStages[5]);
+
+  result.stages = s.stats;
+  result.b_to_a = pair.b_to_a;
+  result.b_in_a = B.cloud;
+  result.warnings = pair.warnings;
+  for (const auto& w : A.ground.warnings) result.warnings.push_back("A: " + w);
+  for (const auto& w : B.ground.warnings) result.warnings.push_back("B: " + w);
+  return result;
+}
+
+PipelineResult runPipeline(const FramePair& pair, const PipelineParams& params, ProgressObserver* progress) {
+  IncrementalPipeline pipeline(std::make_shared<const FramePair>(pair));
+  return pipeline.run(params, progress);
+}
+
+}  // namespace dor

@@ -1,0 +1,383 @@
+#include "dor/core/PointCloudIO.hpp"
+
+#include <pcl/PCLPointCloud2.h>
+#include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <random>
+#include <sstream>
+#include <stdexcept>
+
+namespace dor {
+namespace fs = std::filesystem;
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& problem) {
+  throw std::runtime_error(path + ": " + problem);
+}
+
+std::uintmax_t fileSize(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) fail(path, fs::exists(path, ec) ? "not a regular file" : "no such file");
+  return fs::file_size(path, ec);
+}
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+std::vector<std::string> splitWords(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  return words;
+}
+
+bool hasField(const pcl::PCLPointCloud2& cloud, const std::string& name) {
+  return std::any_of(cloud.fields.begin(), cloud.fields.end(),
+                     [&](const pcl::PCLPointField& f) { return f.name == name; });
+}
+
+// Converts a generic cloud into our point type, keeping intensity when the file has it.
+Frame frameFromBlob(pcl::PCLPointCloud2& blob, const std::string& path) {
+  for (const char* axis : {"x", "y", "z"})
+    if (!hasField(blob, axis)) fail(path, std::string("no '") + axis + "' field");
+  Frame frame;
+  frame.source = path;
+  for (const char* alias : {"reflectance", "i", "intensities"}) {
+    if (hasField(blob, "intensity")) break;
+    for (auto& f : blob.fields)
+      if (f.name == alias) f.name = "intensity";
+  }
+  frame.has_intensity = hasField(blob, "intensity");
+  if (!frame.has_intensity) {
+    // Add a zero intensity field so that fromPCLPointCloud2 does not warn.
+    pcl::PointCloud<pcl::PointXYZ> xyz;
+    pcl::fromPCLPointCloud2(blob, xyz);
+    frame.cloud->resize(xyz.size());
+    for (std::size_t i = 0; i < xyz.size(); ++i) {
+      auto& p = (*frame.cloud)[i];
+      p.x = xyz[i].x, p.y = xyz[i].y, p.z = xyz[i].z, p.intensity = 0.f;
+    }
+    frame.cloud->width = xyz.width;
+    frame.cloud->height = xyz.height;
+    frame.cloud->is_dense = xyz.is_dense;
+  } else {
+    pcl::fromPCLPointCloud2(blob, *frame.cloud);
+  }
+  return frame;
+}
+
+struct PcdHeader {
+  std::vector<std::string> fields;
+  std::vector<int> sizes, counts;
+  std::uint64_t points = 0;
+  std::string data;
+  std::vector<double> viewpoint;  // tx ty tz qw qx qy qz
+  std::uint64_t dataOffset = 0;
+};
+
+PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open");
+  PcdHeader h;
+  std::uint64_t width = 0, height = 1;
+  bool sawWidth = false, sawPoints = false;
+  std::string line;
+  for (int lineNo = 0; lineNo < 64; ++lineNo) {
+    if (!std::getline(in, line)) fail(path, "truncated PCD header");
+    if (line.size() > 4096 || std::any_of(line.begin(), line.end(), [](unsigned char c) {
+          return c == 0 || (c < 32 && c != '\t' && c != '\r');
+        }))
+      fail(path, "not a PCD file (binary bytes in the header)");
+    auto words = splitWords(line);
+    if (words.empty() || words[0][0] == '#') continue;
+    const std::string& key = words[0];
+    auto numbers = [&](auto& out) {
+      for (std::size_t i = 1; i < words.size(); ++i) {
+        try {
+          out.push_back(std::stoi(words[i]));
+        } catch (...) {
+          fail(path, "bad " + key + " line in PCD header");
+        }
+      }
+    };
+    auto count = [&]() -> std::uint64_t {
+      if (words.size() != 2) fail(path, "bad " + key + " line in PCD header");
+      try {
+        const long long v = std::stoll(words[1]);
+        if (v < 0) throw std::out_of_range("negative");
+        return static_cast<std::uint64_t>(v);
+      } catch (...) {
+        fail(path, "bad " + key + " value in PCD header");
+      }
+    };
+    if (key == "VERSION" || key == "TYPE") continue;
+    if (key == "FIELDS") h.fields.assign(words.begin() + 1, words.end());
+    else if (key == "SIZE") numbers(h.sizes);
+    else if (key == "COUNT") numbers(h.counts);
+    else if (key == "WIDTH") width = count(), sawWidth = true;
+    else if (key == "HEIGHT") height = count();
+    else if (key == "POINTS") h.points = count(), sawPoints = true;
+    else if (key == "VIEWPOINT") {
+      for (std::size_t i = 1; i < words.size(); ++i) h.viewpoint.push_back(std::atof(words[i].c_str()));
+      if (h.viewpoint.size() != 7) fail(path, "bad VIEWPOINT line in PCD header");
+    } else if (key == "DATA") {
+      if (words.size() != 2) fail(path, "bad DATA line in PCD header");
+      h.data = words[1];
+      h.dataOffset = static_cast<std::uint64_t>(in.tellg());
+      break;
+    } else {
+      fail(path, "not a PCD file (unexpected header line '" + key + "')");
+    }
+  }
+  if (h.data.empty()) fail(path, "PCD header has no DATA line");
+  if (h.fields.empty()) fail(path, "PCD header has no FIELDS");
+  if (h.counts.empty()) h.counts.assign(h.fields.size(), 1);
+  if (h.sizes.size() != h.fields.size() || h.counts.size() != h.fields.size())
+    fail(path, "PCD header FIELDS, SIZE and COUNT disagree");
+  for (const char* axis : {"x", "y", "z"})
+    if (std::find(h.fields.begin(), h.fields.end(), axis) == h.fields.end())
+      fail(path, std::string("PCD has no '") + axis + "' field");
+  if (!sawWidth) fail(path, "PCD header has no WIDTH");
+  if (!sawPoints) h.points = width * height;
+  if (h.points != width * height) fail(path, "PCD POINTS disagrees with WIDTH x HEIGHT");
+  std::uint64_t pointSize = 0;
+  for (std::size_t i = 0; i < h.sizes.size(); ++i) {
+    if (h.sizes[i] <= 0 || h.sizes[i] > 8 || h.counts[i] <= 0 || h.counts[i] > 1 << 20)
+      fail(path, "bad SIZE or COUNT in PCD header");
+    pointSize += static_cast<std::uint64_t>(h.sizes[i]) * h.counts[i];
+  }
+  const std::uint64_t remaining = size - h.dataOffset;
+  if (h.data == "binary") {
+    if (h.points > remaining / std::max<std::uint64_t>(pointSize, 1))
+      fail(path, "PCD header claims " + std::to_string(h.points) + " points but the file holds " +
+                     std::to_string(remaining / pointSize));
+  } else if (h.data == "binary_compressed") {
+    std::uint32_t sizes[2] = {0, 0};
+    if (remaining < 8 || !in.read(reinterpret_cast<char*>(sizes), 8))
+      fail(path, "truncated compressed PCD data");
+    if (sizes[0] > remaining - 8) fail(path, "compressed PCD data is truncated");
+    if (sizes[1] != h.points * pointSize)
+      fail(path, "compressed PCD data size disagrees with the header");
+  } else if (h.data == "ascii") {
+    std::uint64_t lines = 0;
+    for (std::string row; std::getline(in, row);)
+      if (!row.empty() && row.find_first_not_of(" \t\r") != std::string::npos) ++lines;
+    if (lines < h.points)
+      fail(path, "PCD header claims " + std::to_string(h.points) + " points but the file holds " +
+                     std::to_string(lines));
+  } else {
+    fail(path, "unknown PCD DATA type '" + h.data + "'");
+  }
+  return h;
+}
+
+std::size_t plyTypeSize(const std::string& type) {
+  static const std::map<std::string, std::size_t> sizes = {
+      {"char", 1},  {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},  {"ushort", 2},
+      {"int16", 2}, {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},  {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  auto it = sizes.find(type);
+  return it == sizes.end() ? 0 : it->second;
+}
+
+void checkPlyHeader(const std::string& path, std::uintmax_t size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) fail(path, "not a PLY file");
+  std::string format, element;
+  std::uint64_t vertices = 0, vertexSize = 0;
+  bool sawVertex = false, vertexFirst = true, variable = false;
+  std::vector<std::string> props;
+  for (int lineNo = 0; lineNo < 1000; ++lineNo) {
+    if (!std::getline(in, line)) fail(path, "truncated PLY header");
+    auto words = splitWords(line);
+    if (words.empty()) continue;
+    if (words[0] == "format" && words.size() >= 2) format = words[1];
+    else if (words[0] == "element" && words.size() == 3) {
+      element = words[1];
+      if (element == "vertex") {
+        sawVertex = true;
+        try {
+          vertices = std::stoull(words[2]);
+        } catch (...) {
+          fail(path, "bad vertex count in PLY header");
+        }
+      } else if (!sawVertex) {
+        vertexFirst = false;
+      }
+    } else if (words[0] == "property" && element == "vertex") {
+      if (words.size() >= 2 && words[1] == "list") {
+        variable = true;
+      } else if (words.size() == 3) {
+        const std::size_t s = plyTypeSize(words[1]);
+        if (s == 0) fail(path, "unknown PLY property type '" + words[1] + "'");
+        vertexSize += s;
+        props.push_back(words[2]);
+      }
+    } else if (words[0] == "end_header") {
+      if (!sawVertex) fail(path, "PLY has no vertex element");
+      for (const char* axis : {"x", "y", "z"})
+        if (std::find(props.begin(), props.end(), axis) == props.end())
+          fail(path, std::string("PLY has no '") + axis + "' property");
+      const std::uint64_t remaining = size - static_cast<std::uint64_t>(in.tellg());
+      if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
+        fail(path, "unknown PLY format '" + format + "'");
+      if (format != "ascii" && vertexFirst && !variable && vertexSize > 0 &&
+          vertices > remaining / vertexSize)
+        fail(path, "PLY header claims " + std::to_string(vertices) + " vertices but the file is too short");
+      return;
+    }
+  }
+  fail(path, "PLY header too long");
+}
+
+}  // namespace
+
+Frame readKittiBin(const std::string& path) {
+  const auto size = fileSize(path);
+  if (size % 16 != 0)
+    fail(path, "size " + std::to_string(size) + " bytes is not a multiple of 16 (KITTI .bin is float32 x, y, z, reflectance)");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, "cannot open");
+  const std::size_t n = size / 16;
+  std::vector<float> raw(n * 4);
+  if (!in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(size))) fail(path, "read error");
+  Frame frame;
+  frame.source = path;
+  frame.has_intensity = true;
+  frame.cloud->resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    auto& p = (*frame.cloud)[i];
+    p.x = raw[4 * i], p.y = raw[4 * i + 1], p.z = raw[4 * i + 2], p.intensity = raw[4 * i + 3];
+  }
+  frame.cloud->width = static_cast<std::uint32_t>(n);
+  frame.cloud->height = 1;
+  return frame;
+}
+
+Frame readPcd(const std::string& path) {
+  const auto size = fileSize(path);
+  const PcdHeader header = parsePcdHeader(path, size);
+  pcl::PCLPointCloud2 blob;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  pcl::PCDReader reader;
+  int version = 0;
+  if (reader.read(path, blob, origin, orientation, version) < 0) fail(path, "PCL could not read the PCD file");
+  Frame frame = frameFromBlob(blob, path);
+  if (!header.viewpoint.empty()) {
+    Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
+    pose.block<3, 3>(0, 0) = orientation.cast<double>().normalized().toRotationMatrix();
+    pose.block<3, 1>(0, 3) = origin.head<3>().cast<double>();
+    // Read as the sensor's pose in a world frame shared by the files, the points being in
+    // sensor coordinates; the default (identity) VIEWPOINT says nothing.
+    if (!pose.isIdentity(1e-12)) frame.viewpoint = pose;
+  }
+  return frame;
+}
+
+Frame readPly(const std::string& path) {
+  const auto size = fileSize(path);
+  checkPlyHeader(path, size);
+  pcl::PCLPointCloud2 blob;
+  pcl::PLYReader reader;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0;
+  if (reader.read(path, blob, origin, orientation, version, 0) < 0) fail(path, "PCL could not read the PLY file");
+  return frameFromBlob(blob, path);
+}
+
+Frame readFrame(const std::string& path) {
+  const std::string ext = lowerExtension(path);
+  if (ext == ".bin") return readKittiBin(path);
+  if (ext == ".pcd") return readPcd(path);
+  if (ext == ".ply") return readPly(path);
+  fileSize(path);
+  fail(path, "unknown point cloud format '" + ext + "' (expected .bin, .pcd or .ply)");
+}
+
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  const fs::path target(path);
+  std::random_device rd;
+  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(rd()));
+  try {
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) fail(path, "cannot write (" + tmp.string() + ")");
+      write(out);
+      out.flush();
+      if (!out) fail(path, "write error");
+    }
+    fs::rename(tmp, target);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+}
+
+void writePcd(const std::string& path, const Cloud& cloud) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    out << "# .PCD v0.7 - written by DOR\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\n"
+           "TYPE F F F F\nCOUNT 1 1 1 1\nWIDTH "
+        << cloud.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
+        << cloud.size() << "\nDATA binary\n";
+    std::vector<float> raw(cloud.size() * 4);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      raw[4 * i] = cloud[i].x, raw[4 * i + 1] = cloud[i].y, raw[4 * i + 2] = cloud[i].z;
+      raw[4 * i + 3] = cloud[i].intensity;
+    }
+    out.write(reinterpret_cast<const char*>(raw.data()), static_cast<std::streamsize>(raw.size() * 4));
+  });
+}
+
+void writeKittiBin(const std::string& path, const Cloud& cloud) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    std::vector<float> raw(cloud.size() * 4);
+    for (std::size_t i = 0; i < cloud.size(); ++i) {
+      raw[4 * i] = cloud[i].x, raw[4 * i + 1] = cloud[i].y, raw[4 * i + 2] = cloud[i].z;
+      raw[4 * i + 3] = cloud[i].intensity;
+    }
+    out.write(reinterpret_cast<const char*>(raw.data()), static_cast<std::streamsize>(raw.size() * 4));
+  });
+}
+
+void writeLabels(const std::string& path, const std::vector<std::uint8_t>& labels) {
+  writeFileAtomically(path, [&](std::ostream& out) {
+    out.write(reinterpret_cast<const char*>(labels.data()), static_cast<std::streamsize>(labels.size()));
+  });
+}
+
+std::vector<std::uint8_t> readLabels(const std::string& path) {
+  const auto size = fileSize(path);
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::uint8_t> labels(size);
+  if (!in.read(reinterpret_cast<char*>(labels.data()), static_cast<std::streamsize>(size))) fail(path, "read error");
+  for (auto l : labels)
+    if (l > 3) fail(path, "not a DOR label file (value " + std::to_string(l) + " outside 0..3)");
+  return labels;
+}
+
+std::vector<std::uint32_t> readSemanticKittiLabels(const std::string& path) {
+  const auto size = fileSize(path);
+  if (size % 4 != 0) fail(path, "size " + std::to_string(size) + " bytes is not a multiple of 4 (SemanticKITTI .label is uint32 per point)");
+  std::ifstream in(path, std::ios::binary);
+  std::vector<std::uint32_t> labels(size / 4);
+  if (!in.read(reinterpret_cast<char*>(labels.data()), static_cast<std::streamsize>(size))) fail(path, "read error");
+  return labels;
+}
+
+}  // namespace dor

@@ -1,0 +1,99 @@
+#include "dor/core/Report.hpp"
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "dor/core/PointCloudIO.hpp"
+
+namespace dor {
+namespace fs = std::filesystem;
+namespace {
+
+nlohmann::json vec(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json labelCounts(const PipelineResult& r, const FrameLabels& f) {
+  nlohmann::json counts;
+  for (auto l : {PointLabel::Static, PointLabel::Ground, PointLabel::Noise, PointLabel::Dynamic})
+    counts[labelName(l)] = r.count(f, l);
+  counts["total"] = f.labels.size();
+  return counts;
+}
+
+}  // namespace
+
+nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, const PipelineParams& params) {
+  nlohmann::json report;
+  report["inputs"] = {{"a", pair.a.source}, {"b", pair.b.source}};
+  nlohmann::json transform = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    transform.push_back(nlohmann::json::array());
+    for (int c = 0; c < 4; ++c) transform.back().push_back(result.b_to_a(r, c));
+  }
+  report["b_to_a"] = transform;
+  report["parameters"] = toJson(params);
+  report["counts"] = {{"a", labelCounts(result, result.a)}, {"b", labelCounts(result, result.b)}};
+  nlohmann::json stages = nlohmann::json::array();
+  double total = 0;
+  for (const auto& s : result.stages) {
+    stages.push_back({{"name", s.name}, {"ms", s.ms}, {"points_a", s.points_a}, {"points_b", s.points_b}});
+    total += s.ms;
+  }
+  report["stages"] = stages;
+  report["total_ms"] = total;
+  nlohmann::json clusters = nlohmann::json::array();
+  for (const auto& c : result.clusters) {
+    clusters.push_back({{"id", c.id},
+                        {"frame", c.frame == 0 ? "A" : "B"},
+                        {"size", c.indices.size()},
+                        {"centroid", vec(c.centroid)},
+                        {"bbox_min", vec(c.min)},
+                        {"bbox_max", vec(c.max)},
+                        {"range", c.range},
+                        {"judged", c.judged},
+                        {"displaced", c.displaced},
+                        {"displaced_share", c.displaced_share},
+                        {"decision", c.dynamic ? "dynamic" : "static"},
+                        {"reason", c.reason}});
+  }
+  report["clusters"] = clusters;
+  report["warnings"] = result.warnings;
+  return report;
+}
+
+void writeRunOutputs(const std::string& dir, const FramePair& pair, const PipelineResult& result,
+                     const PipelineParams& params) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot create output folder");
+  const std::vector<std::string> names = {"static_a.pcd", "dynamic_a.pcd", "labels_a.bin", "labels_b.bin", "report.json"};
+  for (const auto& name : names) {
+    const fs::path out = fs::path(dir) / name;
+    for (const auto& input : {pair.a.source, pair.b.source})
+      if (fs::exists(out) && fs::exists(input) && fs::equivalent(out, input, ec))
+        throw std::runtime_error(out.string() + ": is an input file; choose another output folder");
+  }
+  const auto staticCloud = result.staticScene(pair.a, params.keep_noise);
+  const auto dynamicCloud = result.removedPoints(pair.a, params.keep_noise);
+  const std::string report = makeReport(pair, result, params).dump(2) + "\n";
+  writePcd((fs::path(dir) / "static_a.pcd").string(), *staticCloud);
+  writePcd((fs::path(dir) / "dynamic_a.pcd").string(), *dynamicCloud);
+  writeLabels((fs::path(dir) / "labels_a.bin").string(), result.a.labels);
+  writeLabels((fs::path(dir) / "labels_b.bin").string(), result.b.labels);
+  writeFileAtomically((fs::path(dir) / "report.json").string(), [&](std::ostream& out) { out << report; });
+}
+
+void overrideClusterDecision(PipelineResult& result, int clusterId, bool dynamic) {
+  for (auto& c : result.clusters) {
+    if (c.id != clusterId) continue;
+    c.dynamic = dynamic;
+    c.reason = dynamic ? "removed by hand" : "kept by hand";
+    FrameLabels& labels = c.frame == 0 ? result.a : result.b;
+    const auto label = static_cast<std::uint8_t>(dynamic ? PointLabel::Dynamic : PointLabel::Static);
+    for (int i : c.indices) labels.labels[static_cast<std::size_t>(i)] = label;
+    return;
+  }
+  throw std::out_of_range("no cluster " + std::to_string(clusterId));
+}
+
+}  // namespace dor

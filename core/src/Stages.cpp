@@ -1,0 +1,137 @@
+#include "dor/core/Stages.hpp"
+
+#include <pcl/common/transforms.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/octree/octree_search.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+#include <cmath>
+
+namespace dor {
+
+Cloud::Ptr transformCloud(const Cloud& cloud, const Eigen::Matrix4d& transform) {
+  auto out = std::make_shared<Cloud>();
+  pcl::transformPointCloud(cloud, *out, transform.cast<float>(), true);
+  return out;
+}
+
+Indices finiteIndices(const Cloud& cloud) {
+  Indices indices;
+  indices.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (pcl::isFinite(cloud[i])) indices.push_back(static_cast<int>(i));
+  return indices;
+}
+
+OutlierResult removeOutliers(const Cloud& cloud, const Indices& indices, const OutlierParams& params) {
+  OutlierResult result;
+  if (!params.enabled || indices.size() <= static_cast<std::size_t>(params.k)) {
+    result.inliers = indices;
+    return result;
+  }
+  pcl::StatisticalOutlierRemoval<Point> sor(true);
+  sor.setInputCloud(cloud.makeShared());
+  sor.setIndices(std::make_shared<pcl::Indices>(indices.begin(), indices.end()));
+  sor.setMeanK(params.k);
+  sor.setStddevMulThresh(params.stddev_mul);
+  pcl::Indices inliers;
+  sor.filter(inliers);
+  result.inliers.assign(inliers.begin(), inliers.end());
+  const auto removed = sor.getRemovedIndices();
+  result.outliers.assign(removed->begin(), removed->end());
+  return result;
+}
+
+GroundResult removeGround(const Cloud& cloud, const Indices& indices, const GroundParams& params,
+                          const Eigen::Vector3f& up) {
+  GroundResult result;
+  result.rest = indices;
+  if (!params.enabled || params.max_planes == 0) return result;
+  const auto shared = cloud.makeShared();
+  pcl::SACSegmentation<Point> seg;
+  seg.setOptimizeCoefficients(true);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(params.distance_threshold);
+  seg.setMaxIterations(params.max_iterations);
+  if (params.horizontal_only) {
+    seg.setModelType(pcl::SACMODEL_PERPENDICULAR_PLANE);
+    seg.setAxis(up);
+    seg.setEpsAngle(params.max_tilt_deg * M_PI / 180.0);
+  } else {
+    seg.setModelType(pcl::SACMODEL_PLANE);
+  }
+  seg.setInputCloud(shared);
+  std::vector<char> isGround(cloud.size(), 0);
+  for (int plane = 0; plane < params.max_planes; ++plane) {
+    if (result.rest.size() < static_cast<std::size_t>(params.min_plane_points)) break;
+    seg.setIndices(std::make_shared<pcl::Indices>(result.rest.begin(), result.rest.end()));
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients coefficients;
+    seg.segment(inliers, coefficients);
+    if (inliers.indices.size() < static_cast<std::size_t>(params.min_plane_points)) break;
+    result.planes.emplace_back(coefficients.values[0], coefficients.values[1],
+                               coefficients.values[2], coefficients.values[3]);
+    for (int i : inliers.indices) isGround[static_cast<std::size_t>(i)] = 1;
+    Indices rest;
+    rest.reserve(result.rest.size() - inliers.indices.size());
+    for (int i : result.rest) (isGround[static_cast<std::size_t>(i)] ? result.ground : rest).push_back(i);
+    result.rest.swap(rest);
+  }
+  if (result.planes.empty()) result.warnings.push_back("no ground plane found");
+  return result;
+}
+
+std::vector<Indices> extractClusters(const Cloud& cloud, const Indices& indices, const ClusterParams& params) {
+  std::vector<Indices> clusters;
+  if (indices.empty()) return clusters;
+  const auto shared = cloud.makeShared();
+  const auto subset = std::make_shared<pcl::Indices>(indices.begin(), indices.end());
+  auto tree = std::make_shared<pcl::search::KdTree<Point>>();
+  tree->setInputCloud(shared, subset);
+  pcl::EuclideanClusterExtraction<Point> ec;
+  ec.setClusterTolerance(params.tolerance);
+  ec.setMinClusterSize(params.min_size);
+  ec.setMaxClusterSize(params.max_size);
+  ec.setSearchMethod(tree);
+  ec.setInputCloud(shared);
+  ec.setIndices(subset);
+  std::vector<pcl::PointIndices> found;
+  ec.extract(found);
+  clusters.reserve(found.size());
+  for (const auto& c : found) clusters.emplace_back(c.indices.begin(), c.indices.end());
+  return clusters;
+}
+
+std::vector<Occupancy> detectChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
+                                    const Indices& referenceIndices, const ChangeParams& params,
+                                    const Eigen::Vector3f& origin) {
+  std::vector<Occupancy> result(query.size(), Occupancy::Displaced);
+  if (referenceIndices.empty()) return result;
+  pcl::octree::OctreePointCloudSearch<Point> octree(params.octree_resolution);
+  octree.setInputCloud(reference.makeShared(),
+                       std::make_shared<pcl::Indices>(referenceIndices.begin(), referenceIndices.end()));
+  octree.addPointsFromInputCloud();
+  const double r = params.octree_resolution;
+  const double maxRange2 = params.max_range > 0 ? params.max_range * params.max_range : INFINITY;
+  for (std::size_t q = 0; q < query.size(); ++q) {
+    const auto& p = cloud[static_cast<std::size_t>(query[q])];
+    if ((p.getVector3fMap() - origin).squaredNorm() > maxRange2) {
+      result[q] = Occupancy::NotJudged;
+      continue;
+    }
+    const int span = params.neighbour_voxels ? 1 : 0;
+    bool occupied = false;
+    for (int dx = -span; dx <= span && !occupied; ++dx)
+      for (int dy = -span; dy <= span && !occupied; ++dy)
+        for (int dz = -span; dz <= span && !occupied; ++dz)
+          occupied = octree.isVoxelOccupiedAtPoint(p.x + dx * r, p.y + dy * r, p.z + dz * r);
+    if (occupied) result[q] = Occupancy::Present;
+  }
+  return result;
+}
+
+}  // namespace dor

@@ -1,0 +1,7 @@
+add_executable(dor_core_tests
+  ParamsTest.cpp
+)
+target_compile_options(dor_core_tests PRIVATE ${DOR_WARNINGS})
+target_compile_definitions(dor_core_tests PRIVATE DOR_SHARED_DATA="${DOR_SHARED_DATA}")
+target_link_libraries(dor_core_tests PRIVATE dor_core GTest::gtest_main)
+gtest_discover_tests(dor_core_tests DISCOVERY_TIMEOUT 60)
