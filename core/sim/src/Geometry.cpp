@@ -196,8 +196,7 @@ bool contains(const Primitive& p, const Eigen::Vector3d& point, double margin) {
     case Shape::Box:
       return (q.cwiseAbs() - p.half).maxCoeff() <= margin;
     case Shape::Cylinder:
-      return std::hypot(q.x(), q.y()) <= p.half.x() + margin &&
-             std::abs(q.z()) <= p.half.z() + margin;
+      return std::hypot(q.x(), q.y()) <= p.half.x() + margin && std::abs(q.z()) <= p.half.z() + margin;
     case Shape::Ellipsoid:
       return q.cwiseQuotient(p.half + Eigen::Vector3d::Constant(margin)).norm() <= 1.0;
   }

@@ -27,7 +27,9 @@ constexpr uint16_t kMovingBicyclist = 253;
 constexpr uint16_t kMovingPerson = 254;
 constexpr uint16_t kMovingTruck = 258;
 
-constexpr bool isMoving(uint16_t semantic) { return semantic >= 252 && semantic <= 259; }
+constexpr bool isMoving(uint16_t semantic) {
+  return semantic >= 252 && semantic <= 259;
+}
 
 // The moving counterpart of a movable class; other classes are returned unchanged.
 constexpr uint16_t movingClass(uint16_t semantic) {
@@ -49,7 +51,11 @@ constexpr uint16_t movingClass(uint16_t semantic) {
 constexpr uint32_t pack(uint16_t semantic, uint16_t instance) {
   return static_cast<uint32_t>(semantic) | (static_cast<uint32_t>(instance) << 16);
 }
-constexpr uint16_t semanticOf(uint32_t packed) { return static_cast<uint16_t>(packed & 0xFFFFu); }
-constexpr uint16_t instanceOf(uint32_t packed) { return static_cast<uint16_t>(packed >> 16); }
+constexpr uint16_t semanticOf(uint32_t packed) {
+  return static_cast<uint16_t>(packed & 0xFFFFu);
+}
+constexpr uint16_t instanceOf(uint32_t packed) {
+  return static_cast<uint16_t>(packed >> 16);
+}
 
 }  // namespace dor::sim::label
