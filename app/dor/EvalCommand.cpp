@@ -19,8 +19,8 @@ void addEvalCommand(CLI::App& app) {
     const auto labels = dor::readLabels(args->labels);
     const auto truth = dor::readSemanticKittiLabels(args->gt);
     if (labels.size() != truth.size())
-      throw std::runtime_error(args->labels + ": " + std::to_string(labels.size()) + " labels, but " + args->gt +
-                               " has " + std::to_string(truth.size()));
+      throw std::runtime_error(args->labels + ": " + std::to_string(labels.size()) + " labels, but " +
+                               args->gt + " has " + std::to_string(truth.size()));
     dor::Frame frame;
     if (!args->points.empty()) {
       frame = dor::readFrame(args->points);

@@ -8,7 +8,8 @@ void InputOptions::addTo(CLI::App& app) {
   app.add_option("--b", spec.b, "frame B (t2): .bin, .pcd or .ply");
   app.add_option("--kitti", spec.kitti, "KITTI-style sequence folder (velodyne/, poses.txt, calib.txt)");
   app.add_option("--pair", pair, "scan indices I J of the sequence")->expected(2);
-  app.add_option("--pose-b-to-a", spec.pose_b_to_a, "text file with the 3x4 or 4x4 row-major transform that maps B into A");
+  app.add_option("--pose-b-to-a", spec.pose_b_to_a,
+                 "text file with the 3x4 or 4x4 row-major transform that maps B into A");
   app.add_option("--sensor-origin", sensorOrigin, "sensor origin X,Y,Z (m) in each frame's coordinates");
   app.add_option("--params", paramsFile, "parameter JSON (see `dor params`)");
 }
@@ -29,7 +30,8 @@ dor::InputSpec InputOptions::resolve() const {
     std::istringstream in(text);
     float x, y, z;
     std::string rest;
-    if (!(in >> x >> y >> z) || (in >> rest)) throw std::runtime_error("--sensor-origin: expected X,Y,Z, got '" + sensorOrigin + "'");
+    if (!(in >> x >> y >> z) || (in >> rest))
+      throw std::runtime_error("--sensor-origin: expected X,Y,Z, got '" + sensorOrigin + "'");
     out.sensor_origin = Eigen::Vector3f(x, y, z);
   }
   return out;

@@ -46,8 +46,11 @@ Evaluation evaluate(const std::vector<std::uint8_t>& labels, const std::vector<s
     ++inst.points;
     inst.right += moving == removed;
   }
-  e.sa = e.gt_static ? 100.0 * static_cast<double>(e.gt_static - e.static_removed) / static_cast<double>(e.gt_static) : 100.0;
-  e.da = e.gt_dynamic ? 100.0 * static_cast<double>(e.dynamic_found) / static_cast<double>(e.gt_dynamic) : 100.0;
+  e.sa = e.gt_static
+             ? 100.0 * static_cast<double>(e.gt_static - e.static_removed) / static_cast<double>(e.gt_static)
+             : 100.0;
+  e.da =
+      e.gt_dynamic ? 100.0 * static_cast<double>(e.dynamic_found) / static_cast<double>(e.gt_dynamic) : 100.0;
   e.aa = std::sqrt(e.sa * e.da);
   const std::size_t unionCount = e.gt_dynamic + predictedDynamic - e.dynamic_found;
   e.iou = unionCount ? 100.0 * static_cast<double>(e.dynamic_found) / static_cast<double>(unionCount) : 100.0;

@@ -13,7 +13,8 @@ FramePair loadFramePair(const InputSpec& spec) {
   FramePair pair;
   std::optional<KittiSequence> sequence;
   if (!spec.kitti.empty()) {
-    if (!spec.a.empty() || !spec.b.empty()) throw std::runtime_error("give either a sequence folder or two files, not both");
+    if (!spec.a.empty() || !spec.b.empty())
+      throw std::runtime_error("give either a sequence folder or two files, not both");
     sequence = openKittiSequence(spec.kitti);
     pair.a = readKittiBin(sequence->scanPath(spec.index_a));
     pair.b = readKittiBin(sequence->scanPath(spec.index_b));
@@ -36,7 +37,9 @@ FramePair loadFramePair(const InputSpec& spec) {
     pair.b_to_a = pair.a.viewpoint->inverse() * *pair.b.viewpoint;
     // The VIEWPOINT poses already place each cloud; its sensor sits at the pose's origin.
   } else {
-    pair.warnings.push_back("no transform given (pose file, sequence poses or PCD VIEWPOINTs): identity used, as for a stationary sensor");
+    pair.warnings.push_back(
+        "no transform given (pose file, sequence poses or PCD VIEWPOINTs): identity used, as for a "
+        "stationary sensor");
   }
   return pair;
 }

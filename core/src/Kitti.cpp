@@ -53,7 +53,8 @@ Eigen::Matrix4d readKittiCalibTr(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::string line;
   while (std::getline(in, line)) {
-    if (line.rfind("Tr:", 0) == 0) return matrixFromRowMajor(parseNumbers(line.substr(3), path), path + " (Tr)");
+    if (line.rfind("Tr:", 0) == 0)
+      return matrixFromRowMajor(parseNumbers(line.substr(3), path), path + " (Tr)");
   }
   throw std::runtime_error(path + ": no 'Tr:' line (velodyne to camera calibration)");
 }
@@ -64,7 +65,8 @@ KittiSequence openKittiSequence(const std::string& dir) {
   const fs::path velodyne = fs::path(dir) / "velodyne";
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw std::runtime_error(dir + ": no such folder");
-  if (!fs::is_directory(velodyne, ec)) throw std::runtime_error(dir + ": no velodyne/ folder (not a KITTI sequence)");
+  if (!fs::is_directory(velodyne, ec))
+    throw std::runtime_error(dir + ": no velodyne/ folder (not a KITTI sequence)");
   for (const auto& entry : fs::directory_iterator(velodyne))
     if (entry.path().extension() == ".bin") seq.scans.push_back(entry.path().string());
   std::sort(seq.scans.begin(), seq.scans.end());
@@ -78,8 +80,8 @@ KittiSequence openKittiSequence(const std::string& dir) {
     const Eigen::Matrix4d trInv = seq.tr.inverse();
     for (const auto& p : readKittiPoses(poses.string())) seq.lidarPoses.push_back(trInv * p * seq.tr);
     if (seq.lidarPoses.size() < seq.scans.size())
-      throw std::runtime_error(poses.string() + ": " + std::to_string(seq.lidarPoses.size()) +
-                               " poses for " + std::to_string(seq.scans.size()) + " scans");
+      throw std::runtime_error(poses.string() + ": " + std::to_string(seq.lidarPoses.size()) + " poses for " +
+                               std::to_string(seq.scans.size()) + " scans");
   }
   const fs::path times = fs::path(dir) / "times.txt";
   if (fs::exists(times)) {
@@ -93,7 +95,8 @@ KittiSequence openKittiSequence(const std::string& dir) {
 
 Eigen::Matrix4d KittiSequence::transform(std::size_t i, std::size_t j) const {
   if (!hasPoses()) throw std::runtime_error(dir + ": no poses.txt");
-  if (i >= lidarPoses.size() || j >= lidarPoses.size()) throw std::out_of_range(dir + ": scan index out of range");
+  if (i >= lidarPoses.size() || j >= lidarPoses.size())
+    throw std::out_of_range(dir + ": scan index out of range");
   return lidarPoses[i].inverse() * lidarPoses[j];
 }
 

@@ -40,9 +40,12 @@ std::string fullKey(const char* group, const char* key) {
 
 template <typename T>
 constexpr ParamInfo::Type typeOf() {
-  if constexpr (std::is_same_v<T, bool>) return ParamInfo::Type::Bool;
-  else if constexpr (std::is_integral_v<T>) return ParamInfo::Type::Int;
-  else return ParamInfo::Type::Double;
+  if constexpr (std::is_same_v<T, bool>)
+    return ParamInfo::Type::Bool;
+  else if constexpr (std::is_integral_v<T>)
+    return ParamInfo::Type::Int;
+  else
+    return ParamInfo::Type::Double;
 }
 
 std::string formatNumber(double v) {
@@ -55,8 +58,8 @@ std::string formatNumber(double v) {
 
 std::vector<std::string> PipelineParams::validate() const {
   std::vector<std::string> problems;
-  visitParams(*this, [&](const char* group, const char* key, const auto& value, double lo,
-                         double hi, const char* unit) {
+  visitParams(*this, [&](const char* group, const char* key, const auto& value, double lo, double hi,
+                         const char* unit) {
     const double v = static_cast<double>(value);
     if (!std::isfinite(v) || v < lo || v > hi) {
       problems.push_back(fullKey(group, key) + " = " + formatNumber(v) + " is out of range [" +
@@ -66,19 +69,20 @@ std::vector<std::string> PipelineParams::validate() const {
   });
   if (cluster.max_size < cluster.min_size) {
     problems.push_back("cluster.max_size (" + std::to_string(cluster.max_size) +
-                       ") is smaller than cluster.min_size (" + std::to_string(cluster.min_size) +
-                       ")");
+                       ") is smaller than cluster.min_size (" + std::to_string(cluster.min_size) + ")");
   }
   return problems;
 }
 
 nlohmann::json toJson(const PipelineParams& params) {
   nlohmann::json json = nlohmann::json::object();
-  visitParams(params, [&](const char* group, const char* key, const auto& value, double, double,
-                          const char*) {
-    if (*group) json[group][key] = value;
-    else json[key] = value;
-  });
+  visitParams(params,
+              [&](const char* group, const char* key, const auto& value, double, double, const char*) {
+                if (*group)
+                  json[group][key] = value;
+                else
+                  json[key] = value;
+              });
   return json;
 }
 
@@ -87,8 +91,9 @@ PipelineParams paramsFromJson(const nlohmann::json& json, const PipelineParams& 
   PipelineParams params = base;
   // Collect the known keys first so that unknown ones can be named.
   std::vector<std::string> known;
-  visitParams(params, [&](const char* group, const char* key, auto&, double, double,
-                          const char*) { known.push_back(fullKey(group, key)); });
+  visitParams(params, [&](const char* group, const char* key, auto&, double, double, const char*) {
+    known.push_back(fullKey(group, key));
+  });
   auto isKnown = [&](const std::string& k) {
     return std::find(known.begin(), known.end(), k) != known.end();
   };
@@ -103,8 +108,7 @@ PipelineParams paramsFromJson(const nlohmann::json& json, const PipelineParams& 
       throw std::invalid_argument("unknown parameter '" + name + "'");
     }
   }
-  visitParams(params, [&](const char* group, const char* key, auto& field, double, double,
-                          const char*) {
+  visitParams(params, [&](const char* group, const char* key, auto& field, double, double, const char*) {
     using T = std::decay_t<decltype(field)>;
     const nlohmann::json* node = &json;
     if (*group) {
@@ -118,7 +122,8 @@ PipelineParams paramsFromJson(const nlohmann::json& json, const PipelineParams& 
       if (!value.is_boolean()) throw std::invalid_argument("parameter '" + name + "' must be true or false");
       field = value.get<bool>();
     } else if constexpr (std::is_integral_v<T>) {
-      if (!value.is_number_integer()) throw std::invalid_argument("parameter '" + name + "' must be an integer");
+      if (!value.is_number_integer())
+        throw std::invalid_argument("parameter '" + name + "' must be an integer");
       field = value.get<T>();
     } else {
       if (!value.is_number()) throw std::invalid_argument("parameter '" + name + "' must be a number");
@@ -150,10 +155,10 @@ const std::vector<ParamInfo>& paramInfos() {
   static const std::vector<ParamInfo> infos = [] {
     std::vector<ParamInfo> list;
     PipelineParams p;
-    visitParams(p, [&](const char* group, const char* key, auto& field, double lo, double hi,
-                       const char* unit) {
-      list.push_back({fullKey(group, key), typeOf<std::decay_t<decltype(field)>>(), lo, hi, unit});
-    });
+    visitParams(
+        p, [&](const char* group, const char* key, auto& field, double lo, double hi, const char* unit) {
+          list.push_back({fullKey(group, key), typeOf<std::decay_t<decltype(field)>>(), lo, hi, unit});
+        });
     return list;
   }();
   return infos;
@@ -162,26 +167,28 @@ const std::vector<ParamInfo>& paramInfos() {
 double getParam(const PipelineParams& params, const std::string& name) {
   double result = 0;
   bool found = false;
-  visitParams(params, [&](const char* group, const char* key, const auto& field, double, double,
-                          const char*) {
-    if (fullKey(group, key) == name) {
-      result = static_cast<double>(field);
-      found = true;
-    }
-  });
+  visitParams(params,
+              [&](const char* group, const char* key, const auto& field, double, double, const char*) {
+                if (fullKey(group, key) == name) {
+                  result = static_cast<double>(field);
+                  found = true;
+                }
+              });
   if (!found) throw std::invalid_argument("unknown parameter '" + name + "'");
   return result;
 }
 
 void setParam(PipelineParams& params, const std::string& name, double value) {
   bool found = false;
-  visitParams(params, [&](const char* group, const char* key, auto& field, double, double,
-                          const char*) {
+  visitParams(params, [&](const char* group, const char* key, auto& field, double, double, const char*) {
     if (fullKey(group, key) != name) return;
     using T = std::decay_t<decltype(field)>;
-    if constexpr (std::is_same_v<T, bool>) field = value != 0;
-    else if constexpr (std::is_integral_v<T>) field = static_cast<T>(std::lround(value));
-    else field = value;
+    if constexpr (std::is_same_v<T, bool>)
+      field = value != 0;
+    else if constexpr (std::is_integral_v<T>)
+      field = static_cast<T>(std::lround(value));
+    else
+      field = value;
     found = true;
   });
   if (!found) throw std::invalid_argument("unknown parameter '" + name + "'");

@@ -14,16 +14,21 @@ namespace dor {
 
 const char* labelName(PointLabel label) {
   switch (label) {
-    case PointLabel::Static: return "static";
-    case PointLabel::Ground: return "ground";
-    case PointLabel::Noise: return "noise";
-    case PointLabel::Dynamic: return "dynamic";
+    case PointLabel::Static:
+      return "static";
+    case PointLabel::Ground:
+      return "ground";
+    case PointLabel::Noise:
+      return "noise";
+    case PointLabel::Dynamic:
+      return "dynamic";
   }
   return "?";
 }
 
 std::size_t PipelineResult::count(const FrameLabels& f, PointLabel label) const {
-  return static_cast<std::size_t>(std::count(f.labels.begin(), f.labels.end(), static_cast<std::uint8_t>(label)));
+  return static_cast<std::size_t>(
+      std::count(f.labels.begin(), f.labels.end(), static_cast<std::uint8_t>(label)));
 }
 
 namespace {
@@ -78,8 +83,12 @@ IncrementalPipeline::~IncrementalPipeline() = default;
 IncrementalPipeline::IncrementalPipeline(IncrementalPipeline&&) noexcept = default;
 IncrementalPipeline& IncrementalPipeline::operator=(IncrementalPipeline&&) noexcept = default;
 
-const std::vector<std::string>& IncrementalPipeline::lastRecomputed() const { return state_->recomputed; }
-const FramePair& IncrementalPipeline::pair() const { return *state_->pair; }
+const std::vector<std::string>& IncrementalPipeline::lastRecomputed() const {
+  return state_->recomputed;
+}
+const FramePair& IncrementalPipeline::pair() const {
+  return *state_->pair;
+}
 
 namespace {
 
@@ -159,8 +168,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   });
   stage(4, [&] {
     // Each frame's non-ground points against everything the other frame saw (ground included).
-    A.occupancy = detectChange(*A.cloud, A.ground.rest, *B.cloud, B.outliers.inliers, params.change, A.origin);
-    B.occupancy = detectChange(*B.cloud, B.ground.rest, *A.cloud, A.outliers.inliers, params.change, A.origin);
+    A.occupancy =
+        detectChange(*A.cloud, A.ground.rest, *B.cloud, B.outliers.inliers, params.change, A.origin);
+    B.occupancy =
+        detectChange(*B.cloud, B.ground.rest, *A.cloud, A.outliers.inliers, params.change, A.origin);
     auto displaced = [](const std::vector<Occupancy>& o) {
       return static_cast<std::size_t>(std::count(o.begin(), o.end(), Occupancy::Displaced));
     };
@@ -180,8 +191,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       out.cluster.assign(n, -1);
       // Working position of each non-ground point, to find its occupancy.
       std::vector<int> restPos(n, -1);
-      for (std::size_t k = 0; k < fs.ground.rest.size(); ++k) restPos[static_cast<std::size_t>(fs.ground.rest[k])] = static_cast<int>(k);
-      for (int i : fs.ground.ground) out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Ground);
+      for (std::size_t k = 0; k < fs.ground.rest.size(); ++k)
+        restPos[static_cast<std::size_t>(fs.ground.rest[k])] = static_cast<int>(k);
+      for (int i : fs.ground.ground)
+        out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Ground);
       for (const Indices& members : fs.clusters) {
         Cluster c;
         c.id = nextId++;
@@ -207,7 +220,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           c.reason = "out of range";
         } else if (c.displaced_share >= params.decision.displaced_share) {
           c.dynamic = true;
-          c.reason = "displaced share " + std::to_string(static_cast<int>(std::lround(100 * c.displaced_share))) +
+          c.reason = "displaced share " +
+                     std::to_string(static_cast<int>(std::lround(100 * c.displaced_share))) +
                      "% >= threshold";
         } else {
           c.reason = "displaced share below threshold";

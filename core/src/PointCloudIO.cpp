@@ -26,7 +26,8 @@ namespace {
 
 std::uintmax_t fileSize(const std::string& path) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) fail(path, fs::exists(path, ec) ? "not a regular file" : "no such file");
+  if (!fs::is_regular_file(path, ec))
+    fail(path, fs::exists(path, ec) ? "not a regular file" : "no such file");
   return fs::file_size(path, ec);
 }
 
@@ -123,12 +124,18 @@ PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size) {
       }
     };
     if (key == "VERSION" || key == "TYPE") continue;
-    if (key == "FIELDS") h.fields.assign(words.begin() + 1, words.end());
-    else if (key == "SIZE") numbers(h.sizes);
-    else if (key == "COUNT") numbers(h.counts);
-    else if (key == "WIDTH") width = count(), sawWidth = true;
-    else if (key == "HEIGHT") height = count();
-    else if (key == "POINTS") h.points = count(), sawPoints = true;
+    if (key == "FIELDS")
+      h.fields.assign(words.begin() + 1, words.end());
+    else if (key == "SIZE")
+      numbers(h.sizes);
+    else if (key == "COUNT")
+      numbers(h.counts);
+    else if (key == "WIDTH")
+      width = count(), sawWidth = true;
+    else if (key == "HEIGHT")
+      height = count();
+    else if (key == "POINTS")
+      h.points = count(), sawPoints = true;
     else if (key == "VIEWPOINT") {
       for (std::size_t i = 1; i < words.size(); ++i) h.viewpoint.push_back(std::atof(words[i].c_str()));
       if (h.viewpoint.size() != 7) fail(path, "bad VIEWPOINT line in PCD header");
@@ -168,8 +175,7 @@ PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size) {
     if (remaining < 8 || !in.read(reinterpret_cast<char*>(sizes), 8))
       fail(path, "truncated compressed PCD data");
     if (sizes[0] > remaining - 8) fail(path, "compressed PCD data is truncated");
-    if (sizes[1] != h.points * pointSize)
-      fail(path, "compressed PCD data size disagrees with the header");
+    if (sizes[1] != h.points * pointSize) fail(path, "compressed PCD data size disagrees with the header");
   } else if (h.data == "ascii") {
     std::uint64_t lines = 0;
     for (std::string row; std::getline(in, row);)
@@ -185,8 +191,8 @@ PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size) {
 
 std::size_t plyTypeSize(const std::string& type) {
   static const std::map<std::string, std::size_t> sizes = {
-      {"char", 1},  {"uchar", 1},  {"int8", 1},   {"uint8", 1},   {"short", 2},  {"ushort", 2},
-      {"int16", 2}, {"uint16", 2}, {"int", 4},    {"uint", 4},    {"int32", 4},  {"uint32", 4},
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
       {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   auto it = sizes.find(type);
   return it == sizes.end() ? 0 : it->second;
@@ -204,7 +210,8 @@ void checkPlyHeader(const std::string& path, std::uintmax_t size) {
     if (!std::getline(in, line)) fail(path, "truncated PLY header");
     auto words = splitWords(line);
     if (words.empty()) continue;
-    if (words[0] == "format" && words.size() >= 2) format = words[1];
+    if (words[0] == "format" && words.size() >= 2)
+      format = words[1];
     else if (words[0] == "element" && words.size() == 3) {
       element = words[1];
       if (element == "vertex") {
@@ -248,12 +255,14 @@ void checkPlyHeader(const std::string& path, std::uintmax_t size) {
 Frame readKittiBin(const std::string& path) {
   const auto size = fileSize(path);
   if (size % 16 != 0)
-    fail(path, "size " + std::to_string(size) + " bytes is not a multiple of 16 (KITTI .bin is float32 x, y, z, reflectance)");
+    fail(path, "size " + std::to_string(size) +
+                   " bytes is not a multiple of 16 (KITTI .bin is float32 x, y, z, reflectance)");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open");
   const std::size_t n = size / 16;
   std::vector<float> raw(n * 4);
-  if (!in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(size))) fail(path, "read error");
+  if (!in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(size)))
+    fail(path, "read error");
   Frame frame;
   frame.source = path;
   frame.has_intensity = true;
@@ -275,7 +284,8 @@ Frame readPcd(const std::string& path) {
   Eigen::Quaternionf orientation;
   pcl::PCDReader reader;
   int version = 0;
-  if (reader.read(path, blob, origin, orientation, version) < 0) fail(path, "PCL could not read the PCD file");
+  if (reader.read(path, blob, origin, orientation, version) < 0)
+    fail(path, "PCL could not read the PCD file");
   Frame frame = frameFromBlob(blob, path);
   if (!header.viewpoint.empty()) {
     Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();
@@ -296,7 +306,8 @@ Frame readPly(const std::string& path) {
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
   int version = 0;
-  if (reader.read(path, blob, origin, orientation, version, 0) < 0) fail(path, "PCL could not read the PLY file");
+  if (reader.read(path, blob, origin, orientation, version, 0) < 0)
+    fail(path, "PCL could not read the PLY file");
   return frameFromBlob(blob, path);
 }
 
@@ -312,7 +323,8 @@ Frame readFrame(const std::string& path) {
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   const fs::path target(path);
   std::random_device rd;
-  const fs::path tmp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(rd()));
+  const fs::path tmp =
+      target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(rd()));
   try {
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
@@ -333,8 +345,8 @@ void writePcd(const std::string& path, const Cloud& cloud) {
   writeFileAtomically(path, [&](std::ostream& out) {
     out << "# .PCD v0.7 - written by DOR\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\n"
            "TYPE F F F F\nCOUNT 1 1 1 1\nWIDTH "
-        << cloud.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
-        << cloud.size() << "\nDATA binary\n";
+        << cloud.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << cloud.size()
+        << "\nDATA binary\n";
     std::vector<float> raw(cloud.size() * 4);
     for (std::size_t i = 0; i < cloud.size(); ++i) {
       raw[4 * i] = cloud[i].x, raw[4 * i + 1] = cloud[i].y, raw[4 * i + 2] = cloud[i].z;
@@ -365,7 +377,8 @@ std::vector<std::uint8_t> readLabels(const std::string& path) {
   const auto size = fileSize(path);
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint8_t> labels(size);
-  if (!in.read(reinterpret_cast<char*>(labels.data()), static_cast<std::streamsize>(size))) fail(path, "read error");
+  if (!in.read(reinterpret_cast<char*>(labels.data()), static_cast<std::streamsize>(size)))
+    fail(path, "read error");
   for (auto l : labels)
     if (l > 3) fail(path, "not a DOR label file (value " + std::to_string(l) + " outside 0..3)");
   return labels;
@@ -373,10 +386,13 @@ std::vector<std::uint8_t> readLabels(const std::string& path) {
 
 std::vector<std::uint32_t> readSemanticKittiLabels(const std::string& path) {
   const auto size = fileSize(path);
-  if (size % 4 != 0) fail(path, "size " + std::to_string(size) + " bytes is not a multiple of 4 (SemanticKITTI .label is uint32 per point)");
+  if (size % 4 != 0)
+    fail(path, "size " + std::to_string(size) +
+                   " bytes is not a multiple of 4 (SemanticKITTI .label is uint32 per point)");
   std::ifstream in(path, std::ios::binary);
   std::vector<std::uint32_t> labels(size / 4);
-  if (!in.read(reinterpret_cast<char*>(labels.data()), static_cast<std::streamsize>(size))) fail(path, "read error");
+  if (!in.read(reinterpret_cast<char*>(labels.data()), static_cast<std::streamsize>(size)))
+    fail(path, "read error");
   return labels;
 }
 

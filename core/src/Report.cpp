@@ -10,7 +10,9 @@ namespace dor {
 namespace fs = std::filesystem;
 namespace {
 
-nlohmann::json vec(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vec(const Eigen::Vector3f& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 nlohmann::json labelCounts(const PipelineResult& r, const FrameLabels& f) {
   nlohmann::json counts;
@@ -66,7 +68,8 @@ void writeRunOutputs(const std::string& dir, const FramePair& pair, const Pipeli
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot create output folder");
-  const std::vector<std::string> names = {"static_a.pcd", "dynamic_a.pcd", "labels_a.bin", "labels_b.bin", "report.json"};
+  const std::vector<std::string> names = {"static_a.pcd", "dynamic_a.pcd", "labels_a.bin", "labels_b.bin",
+                                          "report.json"};
   for (const auto& name : names) {
     const fs::path out = fs::path(dir) / name;
     for (const auto& input : {pair.a.source, pair.b.source})

@@ -73,8 +73,8 @@ GroundResult removeGround(const Cloud& cloud, const Indices& indices, const Grou
     pcl::ModelCoefficients coefficients;
     seg.segment(inliers, coefficients);
     if (inliers.indices.size() < static_cast<std::size_t>(params.min_plane_points)) break;
-    result.planes.emplace_back(coefficients.values[0], coefficients.values[1],
-                               coefficients.values[2], coefficients.values[3]);
+    result.planes.emplace_back(coefficients.values[0], coefficients.values[1], coefficients.values[2],
+                               coefficients.values[3]);
     for (int i : inliers.indices) isGround[static_cast<std::size_t>(i)] = 1;
     Indices rest;
     rest.reserve(result.rest.size() - inliers.indices.size());
@@ -85,7 +85,8 @@ GroundResult removeGround(const Cloud& cloud, const Indices& indices, const Grou
   return result;
 }
 
-std::vector<Indices> extractClusters(const Cloud& cloud, const Indices& indices, const ClusterParams& params) {
+std::vector<Indices> extractClusters(const Cloud& cloud, const Indices& indices,
+                                     const ClusterParams& params) {
   std::vector<Indices> clusters;
   if (indices.empty()) return clusters;
   const auto shared = cloud.makeShared();

@@ -1,5 +1,11 @@
 add_executable(dor_core_tests
   ParamsTest.cpp
+  PointCloudIOTest.cpp
+  KittiTest.cpp
+  EvaluationTest.cpp
+  StagesTest.cpp
+  PipelineTest.cpp
+  KittiEndToEndTest.cpp
 )
 target_compile_options(dor_core_tests PRIVATE ${DOR_WARNINGS})
 target_compile_definitions(dor_core_tests PRIVATE DOR_SHARED_DATA="${DOR_SHARED_DATA}")

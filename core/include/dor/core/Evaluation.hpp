@@ -17,11 +17,11 @@ struct Evaluation {
   double sa = 0, da = 0, aa = 0;   // percent
   double iou = 0;                  // percent, moving-object IoU
   int objects = 0, objects_correct = 0;
-  double object_accuracy = 0;      // percent
+  double object_accuracy = 0;  // percent
 };
 
 struct EvaluationOptions {
-  int min_object_points = 15;   // points within max_object_range
+  int min_object_points = 15;    // points within max_object_range
   double max_object_range = 30;  // m, from the sensor; needs the points
 };
 

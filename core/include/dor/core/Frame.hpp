@@ -1,10 +1,10 @@
 #pragma once
 
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <optional>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
 #include <string>
 
 namespace dor {

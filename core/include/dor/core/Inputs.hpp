@@ -9,10 +9,10 @@ namespace dor {
 
 // Where a frame pair comes from, as the front ends (dor, dor-gui) describe it.
 struct InputSpec {
-  std::string a, b;                      // point cloud files
-  std::string kitti;                     // KITTI-style sequence folder (instead of a, b)
-  std::size_t index_a = 0, index_b = 1;  // scans of the sequence
-  std::string pose_b_to_a;               // text file with a 3x4 or 4x4 row-major matrix
+  std::string a, b;                              // point cloud files
+  std::string kitti;                             // KITTI-style sequence folder (instead of a, b)
+  std::size_t index_a = 0, index_b = 1;          // scans of the sequence
+  std::string pose_b_to_a;                       // text file with a 3x4 or 4x4 row-major matrix
   std::optional<Eigen::Vector3f> sensor_origin;  // m, overrides the frames' own origin
 };
 

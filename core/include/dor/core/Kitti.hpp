@@ -11,9 +11,9 @@ namespace dor {
 // optionally labels/NNNNNN.label and imu.csv.
 struct KittiSequence {
   std::string dir;
-  std::vector<std::string> scans;          // velodyne files, sorted
-  std::vector<Eigen::Matrix4d> lidarPoses; // T_i = inv(Tr) * P_i * Tr, empty without poses.txt
-  std::vector<double> times;               // s, empty without times.txt
+  std::vector<std::string> scans;                    // velodyne files, sorted
+  std::vector<Eigen::Matrix4d> lidarPoses;           // T_i = inv(Tr) * P_i * Tr, empty without poses.txt
+  std::vector<double> times;                         // s, empty without times.txt
   Eigen::Matrix4d tr = Eigen::Matrix4d::Identity();  // velodyne -> cam0
 
   std::size_t size() const { return scans.size(); }

@@ -11,15 +11,15 @@ namespace dor {
 
 struct OutlierParams {
   bool enabled = true;
-  int k = 16;                  // neighbours for the mean distance, [1, 200]
-  double stddev_mul = 3.0;     // points beyond mean + mul * stddev are noise, [0.1, 20]
+  int k = 16;               // neighbours for the mean distance, [1, 200]
+  double stddev_mul = 3.0;  // points beyond mean + mul * stddev are noise, [0.1, 20]
 };
 
 struct GroundParams {
   bool enabled = true;
   double distance_threshold = 0.20;  // m, inlier distance to the plane, [0.01, 2]
   int max_iterations = 300;          // RANSAC iterations per plane, [1, 100000]
-  int max_planes = 3;                // planes removed one after another, [0, 20]
+  int max_planes = 1;                // planes removed one after another, [0, 20]
   int min_plane_points = 2000;       // a smaller plane is not removed, [3, 1e7]
   bool horizontal_only = true;       // only planes near-perpendicular to the up axis (keeps walls)
   double max_tilt_deg = 12.0;        // deg, allowed angle between plane normal and up, [0, 90]

@@ -24,17 +24,17 @@ struct FramePair {
 };
 
 struct Cluster {
-  int id = -1;     // unique over both frames
-  int frame = 0;   // 0: A, 1: B
-  std::vector<int> indices;  // ORIGINAL point indices in that frame's input
+  int id = -1;                                         // unique over both frames
+  int frame = 0;                                       // 0: A, 1: B
+  std::vector<int> indices;                            // ORIGINAL point indices in that frame's input
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  // m, in A's frame
   Eigen::Vector3f min = Eigen::Vector3f::Zero(), max = Eigen::Vector3f::Zero();
-  float range = 0;          // m, centroid distance from A's sensor origin
-  int judged = 0;           // points the change detection looked at
-  int displaced = 0;        // of those, in leaves the other frame leaves empty
+  float range = 0;    // m, centroid distance from A's sensor origin
+  int judged = 0;     // points the change detection looked at
+  int displaced = 0;  // of those, in leaves the other frame leaves empty
   double displaced_share = 0;
   bool dynamic = false;
-  std::string reason;       // why it was (not) removed, for reports and the GUI
+  std::string reason;  // why it was (not) removed, for reports and the GUI
 };
 
 struct FrameLabels {
@@ -71,8 +71,8 @@ PipelineResult runPipeline(const FramePair& pair, const PipelineParams& params,
 // the stages downstream of it (used by the GUI for live tuning).
 class IncrementalPipeline {
  public:
-  static constexpr std::array<const char*, 6> kStages = {"motion", "outliers", "ground",
-                                                         "clusters", "change", "decision"};
+  static constexpr std::array<const char*, 6> kStages = {"motion",   "outliers", "ground",
+                                                         "clusters", "change",   "decision"};
   explicit IncrementalPipeline(std::shared_ptr<const FramePair> pair);
   ~IncrementalPipeline();
   IncrementalPipeline(IncrementalPipeline&&) noexcept;

@@ -1,0 +1,127 @@
+// The `dor` command line, run as a user runs it.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "dor/core/Params.hpp"
+#include "dor/core/PointCloudIO.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int code = -1;
+  std::string out;  // stdout and stderr
+};
+
+Run runDor(const std::string& args) {
+  Run r;
+  const std::string command = std::string(DOR_BIN) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::array<char, 4096> buffer{};
+  while (fgets(buffer.data(), buffer.size(), pipe)) r.out += buffer.data();
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("dor_cli_" + std::to_string(std::random_device{}()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+  std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
+
+const std::string kSequence = std::string(DOR_SHARED_DATA) + "/kitti-odometry/sequences/00";
+
+// Two small frames: ground and a box that moves 6 m.
+void writePair(const TempDir& dir) {
+  dor::Cloud a, b;
+  for (float x = -15; x <= 15; x += 0.3f)
+    for (float y = -15; y <= 15; y += 0.3f)
+      a.push_back(dor::Point{x, y, -1.7f, 0.1f}), b.push_back(dor::Point{x, y, -1.7f, 0.1f});
+  for (int i = 0; i < 41; ++i)
+    for (int k = 0; k < 15; ++k) {
+      const float x = 0.1f * i, z = -0.9f + 0.1f * k;
+      a.push_back(dor::Point{x, 5, z, 0.5f});
+      b.push_back(dor::Point{x + 6, 5, z, 0.5f});
+    }
+  dor::writeKittiBin(dir / "a.bin", a);
+  dor::writeKittiBin(dir / "b.bin", b);
+}
+
+}  // namespace
+
+TEST(Cli, ParamsPrintsTheDefaultsAsJson) {
+  const auto r = runDor("params");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out), dor::toJson(dor::PipelineParams{}));
+}
+
+TEST(Cli, RunWritesEveryOutput) {
+  TempDir dir;
+  writePair(dir);
+  const auto r = runDor("run --a " + (dir / "a.bin") + " --b " + (dir / "b.bin") + " --out " + (dir / "out"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("identity"), std::string::npos);  // no transform given: warned
+  for (const char* name : {"static_a.pcd", "dynamic_a.pcd", "labels_a.bin", "labels_b.bin", "report.json"})
+    EXPECT_TRUE(fs::exists(dir / ("out/" + std::string(name)))) << name;
+  const auto labels = dor::readLabels(dir / "out/labels_a.bin");
+  const auto removed = std::count(labels.begin(), labels.end(), 3);
+  EXPECT_EQ(removed, 41 * 15);  // the whole box, nothing else
+  const auto report = nlohmann::json::parse(std::ifstream(dir / "out/report.json"));
+  EXPECT_EQ(report["counts"]["a"]["dynamic"], removed);
+  EXPECT_EQ(report["warnings"].size(), 1u);
+}
+
+TEST(Cli, BadInputsExitTwoNamingTheProblemAndWriteNothing) {
+  TempDir dir;
+  writePair(dir);
+  std::ofstream(dir / "odd.bin") << "12345";
+  std::ofstream(dir / "bad.json") << "{\"cluster\": {\"tolerence\": 0.4}}";
+  std::ofstream(dir / "broken.json") << "{ not json";
+  const std::string b = " --b " + (dir / "b.bin");
+  const std::string out = " --out " + (dir / "out");
+  struct Case {
+    std::string args, expected;
+  };
+  const std::vector<Case> cases = {
+      {"run --a " + (dir / "missing.bin") + b + out, "missing.bin: no such file"},
+      {"run --a " + (dir / "odd.bin") + b + out, "not a multiple of 16"},
+      {"run --a " + (dir / "a.bin") + b + out + " --params " + (dir / "bad.json"), "cluster.tolerence"},
+      {"run --a " + (dir / "a.bin") + b + out + " --params " + (dir / "broken.json"),
+       "broken.json: invalid JSON"},
+      {"run --a " + (dir / "a.bin") + b + out + " --pose-b-to-a " + (dir / "missing.txt"), "missing.txt"},
+      {"run --kitti " + (dir / "nowhere") + out, "nowhere"},
+      {"run --a " + (dir / "a.bin") + out, "--b"},
+      {"eval --labels " + (dir / "odd.bin") + " --gt " + (dir / "a.bin"), "odd.bin"},
+  };
+  for (const auto& c : cases) {
+    const auto r = runDor(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expected), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_FALSE(fs::exists(dir / "out")) << c.args;
+  }
+}
+
+TEST(Cli, KittiPairRunAndEval) {
+  if (!fs::exists(kSequence))
+    GTEST_SKIP() << "no KITTI data at " << kSequence << " (only in the project's workspace)";
+  TempDir dir;
+  const auto run = runDor("run --kitti " + kSequence + " --pair 0 1 --out " + (dir / "r"));
+  ASSERT_EQ(run.code, 0) << run.out;
+  const auto eval = runDor("eval --labels " + (dir / "r/labels_a.bin") + " --gt " + kSequence +
+                           "/labels/000000.label --points " + kSequence + "/velodyne/000000.bin");
+  ASSERT_EQ(eval.code, 0) << eval.out;
+  double sa = 0, da = 0;
+  ASSERT_EQ(std::sscanf(eval.out.c_str(), "SA %lf DA %lf", &sa, &da), 2) << eval.out;
+  EXPECT_GE(sa, 99.0);
+  EXPECT_GE(da, 80.0);
+}

@@ -1,0 +1,183 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "TestScenes.hpp"
+#include "dor/core/Evaluation.hpp"
+#include "dor/core/Inputs.hpp"
+#include "dor/core/Pipeline.hpp"
+#include "dor/core/PointCloudIO.hpp"
+#include "dor/core/Report.hpp"
+#include "dor/core/Stages.hpp"
+
+#include <nlohmann/json.hpp>
+
+using namespace dor;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A street seen twice: ground, a parked box, a box that drives 6 m along x. B's sensor moved
+// 3 m forward and turned 5 degrees; B's points are in B's own coordinates.
+struct Scene {
+  FramePair pair;
+  std::vector<int> movingA;  // indices in A of the moving box
+  std::vector<int> parkedA;
+};
+
+Scene makeScene() {
+  std::mt19937 rng(7);
+  Scene scene;
+  Cloud a, worldB;
+  test::addPlane(a, 20, 0.25f, -1.7f, 0.01f, rng);
+  worldB = a;
+  auto addTracked = [](Cloud& c, std::vector<int>* track, auto&& add) {
+    const std::size_t before = c.size();
+    add(c);
+    if (track)
+      for (std::size_t i = before; i < c.size(); ++i) track->push_back(static_cast<int>(i));
+  };
+  addTracked(a, &scene.parkedA, [](Cloud& c) { test::addBox(c, {10, -5, -0.4f}, {4, 2, 1.5f}, 0.1f); });
+  addTracked(a, &scene.movingA, [](Cloud& c) { test::addBox(c, {5, 6, -0.4f}, {4, 2, 1.5f}, 0.1f); });
+  test::addBox(worldB, {10, -5, -0.4f}, {4, 2, 1.5f}, 0.1f);
+  test::addBox(worldB, {11, 6, -0.4f}, {4, 2, 1.5f}, 0.1f);
+  // A NaN in A's input: labels must still be indexed by the original points.
+  a.push_back(Point{NAN, NAN, NAN, 0});
+
+  Eigen::Isometry3d bToA = Eigen::Isometry3d::Identity();
+  bToA.translate(Eigen::Vector3d(3, 0, 0))
+      .rotate(Eigen::AngleAxisd(5 * M_PI / 180, Eigen::Vector3d::UnitZ()));
+  const auto b = transformCloud(worldB, bToA.inverse().matrix());
+  scene.pair.a = test::frameOf(a, "scene A");
+  scene.pair.b = test::frameOf(*b, "scene B");
+  scene.pair.b_to_a = bToA.matrix();
+  return scene;
+}
+
+}  // namespace
+
+TEST(Pipeline, RemovesTheMovingBoxKeepsTheParkedOne) {
+  const Scene scene = makeScene();
+  const auto r = runPipeline(scene.pair, PipelineParams{});
+  ASSERT_EQ(r.a.labels.size(), scene.pair.a.size());
+  ASSERT_EQ(r.b.labels.size(), scene.pair.b.size());
+  std::size_t movingRemoved = 0, parkedRemoved = 0;
+  for (int i : scene.movingA) movingRemoved += r.a.labels[static_cast<std::size_t>(i)] == 3;
+  for (int i : scene.parkedA) parkedRemoved += r.a.labels[static_cast<std::size_t>(i)] == 3;
+  EXPECT_GE(movingRemoved, scene.movingA.size() * 95 / 100);
+  EXPECT_EQ(parkedRemoved, 0u);
+  // The only dynamic points of A are the moving box's.
+  EXPECT_EQ(r.count(r.a, PointLabel::Dynamic), movingRemoved);
+  EXPECT_EQ(r.a.labels.back(), static_cast<std::uint8_t>(PointLabel::Noise));  // the NaN
+  EXPECT_GT(r.count(r.a, PointLabel::Ground), 20000u);
+  // One dynamic cluster in A and one in B, whole.
+  int dynamicA = 0, dynamicB = 0;
+  for (const auto& c : r.clusters) (c.frame == 0 ? dynamicA : dynamicB) += c.dynamic;
+  EXPECT_EQ(dynamicA, 1);
+  EXPECT_EQ(dynamicB, 1);
+  for (const auto& c : r.clusters) {
+    if (!c.dynamic || c.frame != 0) continue;
+    EXPECT_NEAR(c.centroid.x(), 5, 0.3);
+    EXPECT_NEAR(c.centroid.y(), 6, 0.3);
+    EXPECT_GT(c.displaced_share, 0.7);  // the underside lies within two leaves of the ground
+  }
+  // The static scene keeps the ground and the parked box.
+  const auto staticScene = r.staticScene(scene.pair.a, true);
+  EXPECT_EQ(staticScene->size(), scene.pair.a.size() - 1 - movingRemoved);
+  ASSERT_EQ(r.stages.size(), IncrementalPipeline::kStages.size());
+  EXPECT_TRUE(r.warnings.empty());
+}
+
+TEST(Pipeline, WithoutMotionCompensationTheParkedBoxLooksDisplaced) {
+  Scene scene = makeScene();
+  scene.pair.b_to_a = Eigen::Matrix4d::Identity();
+  const auto r = runPipeline(scene.pair, PipelineParams{});
+  std::size_t parkedRemoved = 0;
+  for (int i : scene.parkedA) parkedRemoved += r.a.labels[static_cast<std::size_t>(i)] == 3;
+  EXPECT_GT(parkedRemoved, scene.parkedA.size() / 2);
+}
+
+TEST(Pipeline, InvalidParametersThrow) {
+  PipelineParams p;
+  p.cluster.tolerance = -1;
+  EXPECT_THROW(runPipeline(makeScene().pair, p), std::invalid_argument);
+}
+
+TEST(Pipeline, IncrementalRunRecomputesOnlyDownstreamStages) {
+  IncrementalPipeline pipeline(std::make_shared<const FramePair>(makeScene().pair));
+  PipelineParams p;
+  const auto first = pipeline.run(p);
+  EXPECT_EQ(pipeline.lastRecomputed().size(), IncrementalPipeline::kStages.size());
+
+  p.change.octree_resolution = 0.4;
+  const auto second = pipeline.run(p);
+  EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
+  p.decision.displaced_share = 0.99;
+  pipeline.run(p);
+  EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"decision"}));
+  p.cluster.tolerance = 0.6;
+  pipeline.run(p);
+  EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"clusters", "change", "decision"}));
+
+  // The incremental result equals a fresh run with the same parameters.
+  const auto fresh = runPipeline(pipeline.pair(), p);
+  const auto again = pipeline.run(p);
+  EXPECT_EQ(again.a.labels, fresh.a.labels);
+  EXPECT_EQ(again.b.labels, fresh.b.labels);
+}
+
+TEST(Pipeline, CancelStopsBetweenStages) {
+  struct CancelAfterOutliers : ProgressObserver {
+    std::vector<std::string> seen;
+    void stageStarted(const std::string& s) override { seen.push_back(s); }
+    bool cancelRequested() const override { return seen.size() >= 2; }
+  } progress;
+  EXPECT_THROW(runPipeline(makeScene().pair, PipelineParams{}, &progress), Cancelled);
+  EXPECT_EQ(progress.seen, (std::vector<std::string>{"motion", "outliers"}));
+}
+
+TEST(Pipeline, OutputsAndOverride) {
+  const Scene scene = makeScene();
+  PipelineParams params;
+  auto r = runPipeline(scene.pair, params);
+  const fs::path dir = fs::temp_directory_path() / "dor_pipeline_outputs";
+  fs::remove_all(dir);
+  writeRunOutputs(dir.string(), scene.pair, r, params);
+  for (const char* name : {"static_a.pcd", "dynamic_a.pcd", "labels_a.bin", "labels_b.bin", "report.json"})
+    EXPECT_TRUE(fs::exists(dir / name)) << name;
+  EXPECT_EQ(readLabels((dir / "labels_a.bin").string()), r.a.labels);
+  const auto removed = readFrame((dir / "dynamic_a.pcd").string());
+  EXPECT_EQ(removed.size(), r.count(r.a, PointLabel::Dynamic));
+  const auto report = nlohmann::json::parse(std::ifstream(dir / "report.json"));
+  EXPECT_EQ(report["clusters"].size(), r.clusters.size());
+  EXPECT_EQ(report["parameters"], toJson(params));
+
+  // Keeping the dynamic cluster by hand puts its points back into the static scene.
+  for (const auto& c : r.clusters)
+    if (c.dynamic && c.frame == 0) overrideClusterDecision(r, c.id, false);
+  EXPECT_EQ(r.count(r.a, PointLabel::Dynamic), 0u);
+  EXPECT_EQ(r.staticScene(scene.pair.a, true)->size(), scene.pair.a.size() - 1);
+  fs::remove_all(dir);
+}
+
+TEST(Inputs, IdentityIsUsedWithAWarningWhenNothingIsGiven) {
+  const fs::path dir = fs::temp_directory_path() / "dor_inputs_test";
+  fs::create_directories(dir);
+  const Scene scene = makeScene();
+  writeKittiBin((dir / "a.bin").string(), *scene.pair.a.cloud);
+  writeKittiBin((dir / "b.bin").string(), *scene.pair.b.cloud);
+  InputSpec spec;
+  spec.a = (dir / "a.bin").string();
+  spec.b = (dir / "b.bin").string();
+  auto pair = loadFramePair(spec);
+  EXPECT_TRUE(pair.b_to_a.isIdentity());
+  ASSERT_EQ(pair.warnings.size(), 1u);
+  EXPECT_NE(pair.warnings[0].find("identity"), std::string::npos);
+  spec.sensor_origin = Eigen::Vector3f(1.35f, 0, 1.6f);
+  pair = loadFramePair(spec);
+  EXPECT_FLOAT_EQ(pair.b.sensor_origin.z(), 1.6f);
+  fs::remove_all(dir);
+}

@@ -1,0 +1,109 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "TestScenes.hpp"
+#include "dor/core/Stages.hpp"
+
+using namespace dor;
+using dor::test::addBox;
+using dor::test::addPlane;
+
+TEST(Stages, OutlierRemovalFindsScatteredPoints) {
+  std::mt19937 rng(1);
+  Cloud cloud;
+  addPlane(cloud, 5, 0.1f, 0, 0.01f, rng);
+  const std::size_t planePoints = cloud.size();
+  test::addOutliers(cloud, 30, 20, rng);
+  const auto r = removeOutliers(cloud, finiteIndices(cloud), OutlierParams{});
+  int outliersFound = 0;
+  for (int i : r.outliers) outliersFound += static_cast<std::size_t>(i) >= planePoints;
+  EXPECT_GE(outliersFound, 28);
+  EXPECT_LT(r.outliers.size(), 60u);  // almost no plane point lost
+  EXPECT_EQ(r.inliers.size() + r.outliers.size(), cloud.size());
+}
+
+TEST(Stages, OutlierRemovalDisabledKeepsAll) {
+  std::mt19937 rng(1);
+  Cloud cloud;
+  test::addOutliers(cloud, 100, 20, rng);
+  OutlierParams p;
+  p.enabled = false;
+  EXPECT_EQ(removeOutliers(cloud, finiteIndices(cloud), p).inliers.size(), 100u);
+}
+
+TEST(Stages, NonFinitePointsAreNeverSelected) {
+  Cloud cloud;
+  cloud.push_back(Point{1, 2, 3, 0});
+  cloud.push_back(Point{NAN, 0, 0, 0});
+  cloud.push_back(Point{4, 5, 6, 0});
+  EXPECT_EQ(finiteIndices(cloud), (Indices{0, 2}));
+}
+
+TEST(Stages, GroundPlaneRemovedWallKept) {
+  std::mt19937 rng(2);
+  Cloud cloud;
+  addPlane(cloud, 10, 0.2f, -1.7f, 0.02f, rng);
+  const std::size_t groundPoints = cloud.size();
+  // A large wall (vertical plane) that plain RANSAC could take as the plane.
+  for (float y = -10; y <= 10; y += 0.1f)
+    for (float z = -1.5f; z <= 6; z += 0.1f) cloud.push_back(Point{8, y, z, 0});
+  const auto r = removeGround(cloud, finiteIndices(cloud), GroundParams{});
+  ASSERT_EQ(r.planes.size(), 1u);
+  EXPECT_NEAR(std::abs(r.planes[0][2]), 1.0, 0.01);  // normal along z
+  EXPECT_GE(r.ground.size(), groundPoints * 98 / 100);
+  int wallAsGround = 0;
+  for (int i : r.ground) wallAsGround += static_cast<std::size_t>(i) >= groundPoints;
+  EXPECT_LT(wallAsGround, 250);  // only the wall's foot, within the threshold of the ground
+  EXPECT_TRUE(r.warnings.empty());
+}
+
+TEST(Stages, NoPlaneGivesAWarning) {
+  Cloud cloud;
+  addBox(cloud, {0, 0, 0}, {0.5f, 0.5f, 0.5f}, 0.1f);
+  const auto r = removeGround(cloud, finiteIndices(cloud), GroundParams{});
+  EXPECT_TRUE(r.ground.empty());
+  ASSERT_EQ(r.warnings.size(), 1u);
+}
+
+TEST(Stages, ClustersSeparateBoxesAtKnownDistances) {
+  Cloud cloud;
+  addBox(cloud, {5, 0, 0}, {2, 1, 1}, 0.1f);
+  addBox(cloud, {5, 3, 0}, {1, 1, 1}, 0.1f);  // 2 m gap: separate
+  addBox(cloud, {20, 0, 0}, {4, 2, 1.5f}, 0.1f);
+  cloud.push_back(Point{50, 50, 0, 0});  // a lone point: too small
+  const auto clusters = extractClusters(cloud, finiteIndices(cloud), ClusterParams{});
+  ASSERT_EQ(clusters.size(), 3u);
+  std::size_t total = 0;
+  for (const auto& c : clusters) total += c.size();
+  EXPECT_EQ(total, cloud.size() - 1);
+}
+
+TEST(Stages, ChangeDetectionFlagsOnlyTheMovedBox) {
+  Cloud a, b;
+  addBox(a, {10, 0, 0}, {4, 2, 1.5f}, 0.1f);
+  const std::size_t staticPoints = a.size();
+  addBox(a, {0, 8, 0}, {4, 2, 1.5f}, 0.1f);
+  addBox(b, {10, 0, 0}, {4, 2, 1.5f}, 0.1f);
+  addBox(b, {0, 13, 0}, {4, 2, 1.5f}, 0.1f);  // moved 5 m
+  const auto occupancy = detectChange(a, finiteIndices(a), b, finiteIndices(b), ChangeParams{}, {0, 0, 0});
+  std::size_t displacedStatic = 0, displacedMoving = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (occupancy[i] != Occupancy::Displaced) continue;
+    (i < staticPoints ? displacedStatic : displacedMoving)++;
+  }
+  EXPECT_EQ(displacedStatic, 0u);
+  EXPECT_EQ(displacedMoving, a.size() - staticPoints);
+}
+
+TEST(Stages, ChangeDetectionRespectsMaxRange) {
+  Cloud a, b;
+  addBox(a, {60, 0, 0}, {1, 1, 1}, 0.2f);
+  ChangeParams p;
+  p.max_range = 50;
+  const auto occupancy = detectChange(a, finiteIndices(a), b, {}, p, {0, 0, 0});
+  for (auto o : occupancy) EXPECT_EQ(o, Occupancy::Displaced);  // nothing to compare against
+  b.push_back(Point{0, 0, 0, 0});
+  for (auto o : detectChange(a, finiteIndices(a), b, finiteIndices(b), p, {0, 0, 0}))
+    EXPECT_EQ(o, Occupancy::NotJudged);
+}
