@@ -10,6 +10,9 @@ add_library(dor_core STATIC
   src/Inputs.cpp
   src/Evaluation.cpp
 )
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/EgoMotion.cpp)
+  target_sources(dor_core PRIVATE src/EgoMotion.cpp)
+endif()
 target_include_directories(dor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(dor_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_compile_definitions(dor_core PUBLIC ${PCL_DEFINITIONS})
