@@ -141,12 +141,12 @@ void addPerson(Builder& b, const std::string& name, uint16_t cls, const Eigen::I
 void addTree(Builder& b, double x, double y) {
   auto& rng = b.rng;
   auto& tree = b.add(b.numbered("tree"), kVegetation, placement(x, y, kSidewalkTop));
-  const double trunk = rng.uniform(2.0, 3.2), r = rng.uniform(0.12, 0.24);
+  const double trunk = rng.uniform(2.2, 3.2), r = rng.uniform(0.12, 0.24);
   const double rxy = rng.uniform(1.4, 2.4), rz = rng.uniform(1.4, 2.6);
   tree.parts.push_back(
       part(makeUprightCylinder({0, 0, -0.05}, r, trunk + 0.6), kTrunk, rng.uniform(0.25, 0.4)));
-  tree.parts.push_back(part(makeEllipsoid({0, 0, trunk + 0.8 * rz}, {rxy, rxy * 0.9, rz}), kVegetation,
-                            rng.uniform(0.4, 0.6)));
+  tree.parts.push_back(
+      part(makeEllipsoid({0, 0, trunk + rz}, {rxy, rxy * 0.9, rz}), kVegetation, rng.uniform(0.4, 0.6)));
   if (rng.chance(0.5))
     tree.parts.push_back(
         part(makeEllipsoid({rng.uniform(-0.8, 0.8), rng.uniform(-0.6, 0.6), trunk + 1.5 * rz},
@@ -266,7 +266,7 @@ void addParkedCars(Builder& b, double x0, double x1, double side, const std::vec
       x = hit->hi + rng.uniform(0.5, 2.0);
       continue;
     }
-    const auto pose = placement(x + 0.5 * len, side * (truck ? 7.7 : kParkingY), 0, side > 0 ? M_PI : 0.0);
+    const auto pose = placement(x + 0.5 * len, side * (truck ? 7.85 : kParkingY), 0, side > 0 ? M_PI : 0.0);
     if (truck)
       addTruck(b, b.numbered("parked-truck"), pose, Vector3d::Zero(), len);
     else
@@ -284,7 +284,7 @@ void addScripted(Builder& b) {
   addCar(b, "car-fast-oncoming", placement(45.0, 1.75, 0, M_PI), {-15.0, 0, 0}, rng.uniform(4.0, 4.7));
   addCar(b, "car-slow-behind", placement(-20.0, 1.75, 0, M_PI), {-5.0, 0, 0}, rng.uniform(4.0, 4.7));
   addTruck(b, "truck-passing", placement(15.5, 5.25, 0, M_PI), {-8.0, 0, 0}, 9.0);
-  addBicycle(b, "cyclist", kMovingBicyclist, placement(28.0, -6.5, 0), {5.0, 0, 0});
+  addBicycle(b, "cyclist", kMovingBicyclist, placement(28.0, -6.2, 0), {5.0, 0, 0});
   addPerson(b, "pedestrian-sidewalk", kMovingPerson, placement(14.0, -10.6, kSidewalkTop), {1.4, 0, 0}, 0.15);
   addPerson(b, "pedestrian-crossing", kMovingPerson, placement(kCrossingX, -8.3, 0, M_PI / 2), {0, 1.3, 0},
             0.12);
@@ -292,7 +292,7 @@ void addScripted(Builder& b) {
   addCar(b, "parked-car-occluded", placement(13.0, kParkingY, 0, M_PI), still, 4.4);
   addCar(b, "parked-car-right", placement(9.0, -kParkingY, 0), still, 4.4);
   addCar(b, "parked-car-by-crossing", placement(kCrossingX - 4.8, -kParkingY, 0), still, 4.4);
-  addTruck(b, "parked-truck", placement(-30.0, -7.7, 0), still, 8.0);
+  addTruck(b, "parked-truck", placement(-30.0, -7.85, 0), still, 8.0);
   addBicycle(b, "bicyclist-waiting", kBicyclist, placement(-12.0, -8.3, 0), still);
   addPerson(b, "person-standing", kPerson, placement(6.0, 10.8, kSidewalkTop, -M_PI / 2), still, 0.0);
   addBicycle(b, "bicycle-parked-1", kBicycle, placement(3.0, -12.4, kSidewalkTop, M_PI / 2), still);
