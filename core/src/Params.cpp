@@ -26,11 +26,23 @@ void visitParams(Params& p, Visitor&& v) {
   v("cluster", "tolerance", p.cluster.tolerance, 0.01, 10, "m");
   v("cluster", "min_size", p.cluster.min_size, 1, 1e7, "points");
   v("cluster", "max_size", p.cluster.max_size, 1, 1e7, "points");
+  v("change", "visibility", p.change.visibility, 0, 1, "");
   v("change", "octree_resolution", p.change.octree_resolution, 0.01, 10, "m");
   v("change", "neighbour_voxels", p.change.neighbour_voxels, 0, 1, "");
   v("change", "max_range", p.change.max_range, 0, 1000, "m");
+  v("change", "match_tolerance", p.change.match_tolerance, 0.01, 5, "m");
+  v("change", "image_azimuth_deg", p.change.image_azimuth_deg, 0.01, 5, "deg");
+  v("change", "image_elevation_deg", p.change.image_elevation_deg, 0.01, 5, "deg");
+  v("change", "image_window", p.change.image_window, 0, 10, "cells");
+  v("change", "visibility_margin", p.change.visibility_margin, 0, 10, "m");
+  v("change", "visibility_margin_per_m", p.change.visibility_margin_per_m, 0, 1, "m/m");
   v("decision", "displaced_share", p.decision.displaced_share, 0, 1, "");
   v("decision", "min_cluster_points", p.decision.min_cluster_points, 1, 1e7, "points");
+  v("decision", "min_observed_share", p.decision.min_observed_share, 0, 1, "");
+  v("decision", "stationary_speed", p.decision.stationary_speed, 0, 100, "m/s");
+  v("decision", "fast_speed", p.decision.fast_speed, 0, 100, "m/s");
+  v("decision", "max_speed", p.decision.max_speed, 0, 200, "m/s");
+  v("decision", "default_gap", p.decision.default_gap, 0.001, 10, "s");
   v("", "keep_noise", p.keep_noise, 0, 1, "");
 }
 

@@ -26,6 +26,20 @@ const char* labelName(PointLabel label) {
   return "?";
 }
 
+const char* motionClassName(MotionClass motion) {
+  switch (motion) {
+    case MotionClass::Unknown:
+      return "unknown";
+    case MotionClass::Stationary:
+      return "stationary";
+    case MotionClass::SlowMoving:
+      return "slow-moving";
+    case MotionClass::FastMoving:
+      return "fast-moving";
+  }
+  return "?";
+}
+
 std::size_t PipelineResult::count(const FrameLabels& f, PointLabel label) const {
   return static_cast<std::size_t>(
       std::count(f.labels.begin(), f.labels.end(), static_cast<std::uint8_t>(label)));
@@ -62,7 +76,7 @@ struct FrameStages {
   OutlierResult outliers;
   GroundResult ground;
   std::vector<Indices> clusters;
-  std::vector<Occupancy> occupancy;  // per point of `ground.rest`, index by position
+  std::vector<Evidence> evidence;  // per point of `ground.rest`, by position
 };
 
 struct IncrementalPipeline::State {
@@ -108,6 +122,40 @@ double timed(F&& f) {
   const auto start = std::chrono::steady_clock::now();
   f();
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+double gapSeconds(const FramePair& pair, const DecisionParams& d) {
+  if (pair.a.timestamp && pair.b.timestamp && *pair.b.timestamp != *pair.a.timestamp)
+    return std::abs(*pair.b.timestamp - *pair.a.timestamp);
+  return d.default_gap;
+}
+
+// Pairs each cluster with the nearest cluster of the other frame (dynamic ones with dynamic
+// ones first) and classifies its speed from the centroid shift.
+void estimateMotion(std::vector<Cluster>& clusters, double gap, const DecisionParams& d) {
+  const double maxShift = d.max_speed * gap;
+  for (auto& c : clusters) {
+    const Cluster* best = nullptr;
+    double bestDistance = maxShift;
+    for (int pass = 0; pass < 2 && !best; ++pass) {
+      for (const auto& other : clusters) {
+        if (other.frame == c.frame || (pass == 0 && other.dynamic != c.dynamic)) continue;
+        const double ratio =
+            static_cast<double>(other.indices.size()) / static_cast<double>(c.indices.size());
+        if (ratio < 0.25 || ratio > 4) continue;
+        const double distance = (other.centroid - c.centroid).norm();
+        if (distance < bestDistance) bestDistance = distance, best = &other;
+      }
+    }
+    if (!best) continue;
+    c.match = best->id;
+    c.displacement = c.frame == 0 ? Eigen::Vector3f(best->centroid - c.centroid)
+                                  : Eigen::Vector3f(c.centroid - best->centroid);
+    c.speed = c.displacement.norm() / gap;
+    c.motion = c.speed < d.stationary_speed ? MotionClass::Stationary
+               : c.speed < d.fast_speed     ? MotionClass::SlowMoving
+                                            : MotionClass::FastMoving;
+  }
 }
 
 }  // namespace
@@ -168,15 +216,21 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   });
   stage(4, [&] {
     // Each frame's non-ground points against everything the other frame saw (ground included).
-    A.occupancy =
-        detectChange(*A.cloud, A.ground.rest, *B.cloud, B.outliers.inliers, params.change, A.origin);
-    B.occupancy =
-        detectChange(*B.cloud, B.ground.rest, *A.cloud, A.outliers.inliers, params.change, A.origin);
-    auto displaced = [](const std::vector<Occupancy>& o) {
-      return static_cast<std::size_t>(std::count(o.begin(), o.end(), Occupancy::Displaced));
+    const ChangeParams& c = params.change;
+    if (c.visibility) {
+      A.evidence =
+          visibilityChange(*A.cloud, A.ground.rest, *B.cloud, B.outliers.inliers, c, A.origin, B.origin);
+      B.evidence =
+          visibilityChange(*B.cloud, B.ground.rest, *A.cloud, A.outliers.inliers, c, B.origin, A.origin);
+    } else {
+      A.evidence = octreeChange(*A.cloud, A.ground.rest, *B.cloud, B.outliers.inliers, c, A.origin);
+      B.evidence = octreeChange(*B.cloud, B.ground.rest, *A.cloud, A.outliers.inliers, c, B.origin);
+    }
+    auto vacated = [](const std::vector<Evidence>& e) {
+      return static_cast<std::size_t>(std::count(e.begin(), e.end(), Evidence::Vacated));
     };
-    s.stats[4].points_a = displaced(A.occupancy);
-    s.stats[4].points_b = displaced(B.occupancy);
+    s.stats[4].points_a = vacated(A.evidence);
+    s.stats[4].points_b = vacated(B.evidence);
   });
 
   PipelineResult result;
@@ -189,7 +243,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       const std::size_t n = f == 0 ? pair.a.size() : pair.b.size();
       out.labels.assign(n, static_cast<std::uint8_t>(PointLabel::Noise));
       out.cluster.assign(n, -1);
-      // Working position of each non-ground point, to find its occupancy.
+      // Working position of each non-ground point, to find its evidence.
       std::vector<int> restPos(n, -1);
       for (std::size_t k = 0; k < fs.ground.rest.size(); ++k)
         restPos[static_cast<std::size_t>(fs.ground.rest[k])] = static_cast<int>(k);
@@ -207,24 +261,44 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           c.centroid += p;
           c.min = c.min.cwiseMin(p);
           c.max = c.max.cwiseMax(p);
-          const Occupancy o = fs.occupancy[static_cast<std::size_t>(restPos[static_cast<std::size_t>(i)])];
-          if (o != Occupancy::NotJudged) ++c.judged;
-          if (o == Occupancy::Displaced) ++c.displaced;
+          switch (fs.evidence[static_cast<std::size_t>(restPos[static_cast<std::size_t>(i)])]) {
+            case Evidence::Matched:
+              ++c.judged;
+              break;
+            case Evidence::Vacated:
+              ++c.judged, ++c.displaced;
+              break;
+            case Evidence::Occluded:
+              ++c.occluded;
+              break;
+            case Evidence::Unobserved:
+              ++c.unobserved;
+              break;
+            case Evidence::NotJudged:
+              break;
+          }
         }
         c.centroid /= static_cast<float>(members.size());
         c.range = (c.centroid - A.origin).norm();
         c.displaced_share = c.judged > 0 ? static_cast<double>(c.displaced) / c.judged : 0.0;
-        if (static_cast<int>(members.size()) < params.decision.min_cluster_points) {
+        c.observed_share = static_cast<double>(c.judged) / static_cast<double>(members.size());
+        const auto percent = [](double share) {
+          return std::to_string(static_cast<int>(std::lround(100 * share))) + "%";
+        };
+        const DecisionParams& d = params.decision;
+        if (static_cast<int>(members.size()) < d.min_cluster_points) {
           c.reason = "too small to judge";
-        } else if (c.judged == 0) {
-          c.reason = "out of range";
-        } else if (c.displaced_share >= params.decision.displaced_share) {
+        } else if (c.judged == 0 || c.observed_share < d.min_observed_share) {
+          c.reason = "not enough observed by the other frame (" + percent(c.observed_share) + " < " +
+                     percent(d.min_observed_share) + "; " + std::to_string(c.occluded) + " occluded, " +
+                     std::to_string(c.unobserved) + " unobserved)";
+        } else if (c.displaced_share >= d.displaced_share) {
           c.dynamic = true;
-          c.reason = "displaced share " +
-                     std::to_string(static_cast<int>(std::lround(100 * c.displaced_share))) +
-                     "% >= threshold";
+          c.reason = "vacated " + percent(c.displaced_share) +
+                     " of observed points >= " + percent(d.displaced_share);
         } else {
-          c.reason = "displaced share below threshold";
+          c.reason =
+              "vacated " + percent(c.displaced_share) + " of observed points < " + percent(d.displaced_share);
         }
         const auto label = static_cast<std::uint8_t>(c.dynamic ? PointLabel::Dynamic : PointLabel::Static);
         for (int i : members) {
@@ -235,6 +309,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       }
     }
   });
+  estimateMotion(result.clusters, gapSeconds(pair, params.decision), params.decision);
   s.stats[5].name = kStages[5];
   s.stats[5].ms = decisionMs;
   s.stats[5].points_a = result.count(result.a, PointLabel::Dynamic);

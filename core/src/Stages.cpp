@@ -107,30 +107,120 @@ std::vector<Indices> extractClusters(const Cloud& cloud, const Indices& indices,
   return clusters;
 }
 
-std::vector<Occupancy> detectChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
-                                    const Indices& referenceIndices, const ChangeParams& params,
-                                    const Eigen::Vector3f& origin) {
-  std::vector<Occupancy> result(query.size(), Occupancy::Displaced);
-  if (referenceIndices.empty()) return result;
+namespace {
+
+bool beyondRange(const Point& p, const Eigen::Vector3f& origin, double maxRange) {
+  return maxRange > 0 && (p.getVector3fMap() - origin).squaredNorm() > maxRange * maxRange;
+}
+
+}  // namespace
+
+std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
+                                   const Indices& referenceIndices, const ChangeParams& params,
+                                   const Eigen::Vector3f& queryOrigin) {
+  std::vector<Evidence> result(query.size(), Evidence::Vacated);
   pcl::octree::OctreePointCloudSearch<Point> octree(params.octree_resolution);
-  octree.setInputCloud(reference.makeShared(),
-                       std::make_shared<pcl::Indices>(referenceIndices.begin(), referenceIndices.end()));
-  octree.addPointsFromInputCloud();
+  if (!referenceIndices.empty()) {
+    octree.setInputCloud(reference.makeShared(),
+                         std::make_shared<pcl::Indices>(referenceIndices.begin(), referenceIndices.end()));
+    octree.addPointsFromInputCloud();
+  }
   const double r = params.octree_resolution;
-  const double maxRange2 = params.max_range > 0 ? params.max_range * params.max_range : INFINITY;
+  const int span = params.neighbour_voxels ? 1 : 0;
   for (std::size_t q = 0; q < query.size(); ++q) {
     const auto& p = cloud[static_cast<std::size_t>(query[q])];
-    if ((p.getVector3fMap() - origin).squaredNorm() > maxRange2) {
-      result[q] = Occupancy::NotJudged;
+    if (beyondRange(p, queryOrigin, params.max_range)) {
+      result[q] = Evidence::NotJudged;
       continue;
     }
-    const int span = params.neighbour_voxels ? 1 : 0;
+    if (referenceIndices.empty()) continue;
     bool occupied = false;
     for (int dx = -span; dx <= span && !occupied; ++dx)
       for (int dy = -span; dy <= span && !occupied; ++dy)
         for (int dz = -span; dz <= span && !occupied; ++dz)
           occupied = octree.isVoxelOccupiedAtPoint(p.x + dx * r, p.y + dy * r, p.z + dz * r);
-    if (occupied) result[q] = Occupancy::Present;
+    if (occupied) result[q] = Evidence::Matched;
+  }
+  return result;
+}
+
+RangeImage::RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
+                       double azimuthDeg, double elevationDeg)
+    : origin_(origin), azRes_(azimuthDeg * M_PI / 180), elRes_(elevationDeg * M_PI / 180) {
+  cols_ = static_cast<int>(std::ceil(2 * M_PI / azRes_));
+  rows_ = static_cast<int>(std::ceil(M_PI / elRes_)) + 1;
+  nearest_.assign(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), INFINITY);
+  for (int i : indices) {
+    const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+    int row, col;
+    if (!cellOf(p, row, col)) continue;
+    float& cell = nearest_[static_cast<std::size_t>(row) * static_cast<std::size_t>(cols_) +
+                           static_cast<std::size_t>(col)];
+    cell = std::min(cell, rangeTo(p));
+  }
+}
+
+bool RangeImage::cellOf(const Eigen::Vector3f& p, int& row, int& col) const {
+  const Eigen::Vector3f d = p - origin_;
+  const float horizontal = std::hypot(d.x(), d.y());
+  if (horizontal < 1e-6f && std::abs(d.z()) < 1e-6f) return false;
+  const double azimuth = std::atan2(d.y(), d.x()) + M_PI;             // [0, 2pi]
+  const double elevation = std::atan2(d.z(), horizontal) + M_PI / 2;  // [0, pi]
+  col = static_cast<int>(azimuth / azRes_) % cols_;
+  row = std::min(static_cast<int>(elevation / elRes_), rows_ - 1);
+  return true;
+}
+
+float RangeImage::nearestAround(const Eigen::Vector3f& p, int window) const {
+  int row, col;
+  if (!cellOf(p, row, col)) return INFINITY;
+  float nearest = INFINITY;
+  for (int r = std::max(0, row - window); r <= std::min(rows_ - 1, row + window); ++r)
+    for (int dc = -window; dc <= window; ++dc) {
+      const int c = (col + dc + cols_) % cols_;
+      nearest = std::min(nearest, nearest_[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_) +
+                                           static_cast<std::size_t>(c)]);
+    }
+  return nearest;
+}
+
+std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
+                                       const Indices& referenceIndices, const ChangeParams& params,
+                                       const Eigen::Vector3f& queryOrigin,
+                                       const Eigen::Vector3f& referenceOrigin) {
+  std::vector<Evidence> result(query.size(), Evidence::Unobserved);
+  pcl::search::KdTree<Point> tree(false);
+  if (!referenceIndices.empty())
+    tree.setInputCloud(reference.makeShared(),
+                       std::make_shared<pcl::Indices>(referenceIndices.begin(), referenceIndices.end()));
+  const RangeImage image(reference, referenceIndices, referenceOrigin, params.image_azimuth_deg,
+                         params.image_elevation_deg);
+  const float tolerance2 = static_cast<float>(params.match_tolerance * params.match_tolerance);
+  pcl::Indices nearest(1);
+  std::vector<float> distance2(1);
+  for (std::size_t q = 0; q < query.size(); ++q) {
+    const auto& p = cloud[static_cast<std::size_t>(query[q])];
+    if (beyondRange(p, queryOrigin, params.max_range)) {
+      result[q] = Evidence::NotJudged;
+      continue;
+    }
+    if (referenceIndices.empty()) continue;
+    if (tree.nearestKSearch(p, 1, nearest, distance2) > 0 && distance2[0] <= tolerance2) {
+      result[q] = Evidence::Matched;
+      continue;
+    }
+    const float range = image.rangeTo(p.getVector3fMap());
+    const float seen = image.nearestAround(p.getVector3fMap(), params.image_window);
+    const float margin =
+        static_cast<float>(params.visibility_margin + params.visibility_margin_per_m * range);
+    if (!std::isfinite(seen))
+      result[q] = Evidence::Unobserved;
+    else if (seen > range + margin)
+      result[q] = Evidence::Vacated;
+    else if (seen < range - margin)
+      result[q] = Evidence::Occluded;
+    else
+      result[q] = Evidence::Matched;  // the other frame's return on this ray is right here
   }
   return result;
 }

@@ -79,17 +79,17 @@ TEST(Stages, ClustersSeparateBoxesAtKnownDistances) {
   EXPECT_EQ(total, cloud.size() - 1);
 }
 
-TEST(Stages, ChangeDetectionFlagsOnlyTheMovedBox) {
+TEST(Stages, OctreeChangeFlagsOnlyTheMovedBox) {
   Cloud a, b;
   addBox(a, {10, 0, 0}, {4, 2, 1.5f}, 0.1f);
   const std::size_t staticPoints = a.size();
   addBox(a, {0, 8, 0}, {4, 2, 1.5f}, 0.1f);
   addBox(b, {10, 0, 0}, {4, 2, 1.5f}, 0.1f);
   addBox(b, {0, 13, 0}, {4, 2, 1.5f}, 0.1f);  // moved 5 m
-  const auto occupancy = detectChange(a, finiteIndices(a), b, finiteIndices(b), ChangeParams{}, {0, 0, 0});
+  const auto evidence = octreeChange(a, finiteIndices(a), b, finiteIndices(b), ChangeParams{}, {0, 0, 0});
   std::size_t displacedStatic = 0, displacedMoving = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (occupancy[i] != Occupancy::Displaced) continue;
+    if (evidence[i] != Evidence::Vacated) continue;
     (i < staticPoints ? displacedStatic : displacedMoving)++;
   }
   EXPECT_EQ(displacedStatic, 0u);
@@ -101,9 +101,57 @@ TEST(Stages, ChangeDetectionRespectsMaxRange) {
   addBox(a, {60, 0, 0}, {1, 1, 1}, 0.2f);
   ChangeParams p;
   p.max_range = 50;
-  const auto occupancy = detectChange(a, finiteIndices(a), b, {}, p, {0, 0, 0});
-  for (auto o : occupancy) EXPECT_EQ(o, Occupancy::Displaced);  // nothing to compare against
-  b.push_back(Point{0, 0, 0, 0});
-  for (auto o : detectChange(a, finiteIndices(a), b, finiteIndices(b), p, {0, 0, 0}))
-    EXPECT_EQ(o, Occupancy::NotJudged);
+  for (auto e : octreeChange(a, finiteIndices(a), b, {}, p, {0, 0, 0})) EXPECT_EQ(e, Evidence::NotJudged);
+  for (auto e : visibilityChange(a, finiteIndices(a), b, finiteIndices(b), p, {0, 0, 0}, {0, 0, 0}))
+    EXPECT_EQ(e, Evidence::NotJudged);
+}
+
+// A wall 20 m ahead of the sensor; each case puts a box in front of it in A and changes B.
+TEST(Stages, VisibilityTellsVacatedFromOccludedAndUnobserved) {
+  Cloud wall;
+  for (float y = -6; y <= 6; y += 0.05f)
+    for (float z = -1; z <= 3; z += 0.05f) wall.push_back(Point{20, y, z, 0});
+  Cloud a = wall;
+  const std::size_t boxStart = a.size();
+  addBox(a, {10, 0, 0.5f}, {1, 1, 1}, 0.05f);
+  Indices query;
+  for (std::size_t i = boxStart; i < a.size(); ++i) query.push_back(static_cast<int>(i));
+  ChangeParams p;
+
+  // B: the box is gone and B sees the wall behind it.
+  const auto vacated = visibilityChange(a, query, wall, finiteIndices(wall), p, {0, 0, 0}, {0, 0, 0});
+  EXPECT_EQ(std::count(vacated.begin(), vacated.end(), Evidence::Vacated), static_cast<long>(query.size()));
+
+  // B: the box is still there, but a truck at 5 m hides it.
+  Cloud hidden = wall;
+  addBox(hidden, {10, 0, 0.5f}, {1, 1, 1}, 0.05f);
+  Cloud truckOnly = wall;
+  addBox(truckOnly, {5, 0, 0.5f}, {0.5f, 4, 4}, 0.02f);
+  const auto occluded =
+      visibilityChange(a, query, truckOnly, finiteIndices(truckOnly), p, {0, 0, 0}, {0, 0, 0});
+  EXPECT_EQ(std::count(occluded.begin(), occluded.end(), Evidence::Occluded),
+            static_cast<long>(query.size()));
+
+  // B: still there, seen: matched.
+  const auto matched = visibilityChange(a, query, hidden, finiteIndices(hidden), p, {0, 0, 0}, {0, 0, 0});
+  EXPECT_EQ(std::count(matched.begin(), matched.end(), Evidence::Matched), static_cast<long>(query.size()));
+
+  // B looked the other way (only points behind the sensor): unobserved.
+  Cloud behind;
+  addBox(behind, {-10, 0, 0}, {1, 1, 1}, 0.1f);
+  const auto unobserved = visibilityChange(a, query, behind, finiteIndices(behind), p, {0, 0, 0}, {0, 0, 0});
+  EXPECT_EQ(std::count(unobserved.begin(), unobserved.end(), Evidence::Unobserved),
+            static_cast<long>(query.size()));
+}
+
+TEST(Stages, RangeImageKeepsTheNearestReturnPerCell) {
+  Cloud c;
+  c.push_back(Point{10, 0, 0, 0});
+  c.push_back(Point{5, 0, 0, 0});
+  const RangeImage image(c, finiteIndices(c), {0, 0, 0}, 0.2, 0.4);
+  EXPECT_FLOAT_EQ(image.nearestAround({20, 0, 0}, 0), 5.f);
+  EXPECT_TRUE(std::isinf(image.nearestAround({0, 20, 0}, 1)));
+  // Measured from another origin, the same points sit at other ranges.
+  const RangeImage shifted(c, finiteIndices(c), {-5, 0, 0}, 0.2, 0.4);
+  EXPECT_FLOAT_EQ(shifted.nearestAround({20, 0, 0}, 0), 10.f);
 }

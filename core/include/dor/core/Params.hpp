@@ -33,15 +33,30 @@ struct ClusterParams {
 };
 
 struct ChangeParams {
-  double octree_resolution = 0.3;  // m, leaf size of the change-detection octree, [0.01, 10]
-  bool neighbour_voxels = true;    // a leaf counts as occupied when a face/edge neighbour is
-  double max_range = 0.0;          // m, points beyond are not judged (0: no limit), [0, 1000]
+  // Visibility-aware evidence (off: the paper's octree leaf occupancy alone).
+  bool visibility = true;
+  double octree_resolution = 0.3;         // m, leaf size of the octree (paper mode), [0.01, 10]
+  bool neighbour_voxels = true;           // paper mode: a leaf counts as occupied when a neighbour is
+  double max_range = 0.0;                 // m, points beyond are not judged (0: no limit), [0, 1000]
+  double match_tolerance = 0.3;           // m, a point with a counterpart this near is matched, [0.01, 5]
+  double image_azimuth_deg = 0.2;         // deg, range image cell width, [0.01, 5]
+  double image_elevation_deg = 0.4;       // deg, range image cell height, [0.01, 5]
+  int image_window = 1;                   // cells searched around a ray in each direction, [0, 10]
+  double visibility_margin = 0.3;         // m, a return this much farther means "seen through", [0, 10]
+  double visibility_margin_per_m = 0.01;  // m per m of range added to the margin, [0, 1]
 };
 
 struct DecisionParams {
-  double displaced_share = 0.5;  // share of a cluster's points in leaves the other frame left
-                                 // empty at which it is dynamic, [0, 1]
-  int min_cluster_points = 10;   // points, smaller clusters are never removed, [1, 1e7]
+  double displaced_share = 0.5;     // share of a cluster's observed points that the other frame
+                                    // left empty at which it is dynamic, [0, 1]
+  int min_cluster_points = 10;      // points, smaller clusters are never removed, [1, 1e7]
+  double min_observed_share = 0.3;  // share of a cluster's points with evidence (matched or
+                                    // vacated) needed to remove it, [0, 1]
+  // Speed classes, from the cluster's displacement between the frames.
+  double stationary_speed = 1.0;  // m/s, below: stationary, [0, 100]
+  double fast_speed = 8.0;        // m/s, from here: fast-moving (between: slow-moving), [0, 100]
+  double max_speed = 40.0;        // m/s, farther matches between the frames are not the same object, [0, 200]
+  double default_gap = 0.1;       // s, time between the frames when they carry no timestamps, (0, 10]
 };
 
 struct PipelineParams {

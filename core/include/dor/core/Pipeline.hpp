@@ -16,6 +16,9 @@ namespace dor {
 enum class PointLabel : std::uint8_t { Static = 0, Ground = 1, Noise = 2, Dynamic = 3 };
 const char* labelName(PointLabel label);
 
+enum class MotionClass { Unknown, Stationary, SlowMoving, FastMoving };
+const char* motionClassName(MotionClass motion);
+
 // Two frames and the transform that brings B into A's frame.
 struct FramePair {
   Frame a, b;
@@ -29,10 +32,19 @@ struct Cluster {
   std::vector<int> indices;                            // ORIGINAL point indices in that frame's input
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  // m, in A's frame
   Eigen::Vector3f min = Eigen::Vector3f::Zero(), max = Eigen::Vector3f::Zero();
-  float range = 0;    // m, centroid distance from A's sensor origin
-  int judged = 0;     // points the change detection looked at
-  int displaced = 0;  // of those, in leaves the other frame leaves empty
-  double displaced_share = 0;
+  float range = 0;  // m, centroid distance from A's sensor origin
+  // Evidence from the other frame, in points (see dor::Evidence): observed = matched + vacated.
+  int judged = 0;              // observed points
+  int displaced = 0;           // of those, vacated: the other frame has nothing there
+  int occluded = 0;            // hidden behind something nearer in the other frame
+  int unobserved = 0;          // outside what the other frame saw
+  double displaced_share = 0;  // displaced / judged
+  double observed_share = 0;   // judged / points
+  // Motion between the frames, from the centroid of the matching cluster in the other frame.
+  int match = -1;                                          // id of that cluster, -1 when none was found
+  Eigen::Vector3f displacement = Eigen::Vector3f::Zero();  // m, from t1 to t2, in A's frame
+  double speed = 0;                                        // m/s
+  MotionClass motion = MotionClass::Unknown;
   bool dynamic = false;
   std::string reason;  // why it was (not) removed, for reports and the GUI
 };

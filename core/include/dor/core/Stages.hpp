@@ -31,12 +31,44 @@ GroundResult removeGround(const Cloud& cloud, const Indices& indices, const Grou
 
 std::vector<Indices> extractClusters(const Cloud& cloud, const Indices& indices, const ClusterParams& params);
 
-// For each query point (in `query` order), 1 when its octree leaf (or, with neighbour_voxels,
-// its leaf and the 26 around it) holds no point of `reference`, 0 when it does, 2 when it is
-// not judged (beyond max_range from `origin`).
-enum class Occupancy : std::uint8_t { Present = 0, Displaced = 1, NotJudged = 2 };
-std::vector<Occupancy> detectChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
-                                    const Indices& referenceIndices, const ChangeParams& params,
-                                    const Eigen::Vector3f& origin);
+// What the other frame says about each query point.
+enum class Evidence : std::uint8_t {
+  Matched,     // the other frame has a point there (same leaf, or within the match tolerance)
+  Vacated,     // it has none, and it saw through that place (its return on that ray is farther)
+  Occluded,    // it has none, but its return on that ray is nearer: hidden, no evidence
+  Unobserved,  // it has no return on that ray (out of range or field of view)
+  NotJudged,   // beyond max_range from the query frame's sensor
+};
+
+// The paper's octree change detection: a query point is Vacated when its octree leaf (with
+// neighbour_voxels, also the 26 around it) holds no point of `reference`, else Matched.
+std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
+                                   const Indices& referenceIndices, const ChangeParams& params,
+                                   const Eigen::Vector3f& queryOrigin);
+
+// Visibility-aware change detection: points with no reference point within the match tolerance
+// are looked up in a range image of `reference` around `referenceOrigin` (all in one frame).
+std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
+                                       const Indices& referenceIndices, const ChangeParams& params,
+                                       const Eigen::Vector3f& queryOrigin,
+                                       const Eigen::Vector3f& referenceOrigin);
+
+// A spherical range image: the nearest return per (azimuth, elevation) cell around an origin.
+class RangeImage {
+ public:
+  RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin, double azimuthDeg,
+             double elevationDeg);
+  // Nearest return among the cells within `window` cells of the direction to `p`; +inf when
+  // none of them holds a return.
+  float nearestAround(const Eigen::Vector3f& p, int window) const;
+  float rangeTo(const Eigen::Vector3f& p) const { return (p - origin_).norm(); }
+
+ private:
+  bool cellOf(const Eigen::Vector3f& p, int& row, int& col) const;
+  Eigen::Vector3f origin_;
+  double azRes_, elRes_;
+  int cols_ = 0, rows_ = 0;
+  std::vector<float> nearest_;  // per cell, +inf when empty
+};
 
 }  // namespace dor

@@ -1,0 +1,398 @@
+#include "dor/core/EgoMotion.hpp"
+
+#include <pcl/common/point_tests.h>
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <unordered_map>
+
+#include "dor/core/Stages.hpp"
+
+namespace dor {
+namespace {
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+Eigen::Matrix3d expSO3(const Eigen::Vector3d& phi) {
+  const double angle = phi.norm();
+  if (angle < 1e-12) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(angle, phi / angle).toRotationMatrix();
+}
+
+// ---------------------------------------------------------------------------------------- IMU
+
+std::string_view trim(std::string_view s) {
+  const auto first = s.find_first_not_of(" \t\r");
+  if (first == std::string_view::npos) return {};
+  return s.substr(first, s.find_last_not_of(" \t\r") - first + 1);
+}
+
+struct ImuAt {
+  Eigen::Vector3d gyro, velocity;
+};
+
+// Linear interpolation, clamped to the first and last sample.
+ImuAt interpolate(const std::vector<ImuSample>& s, double t) {
+  const auto next =
+      std::upper_bound(s.begin(), s.end(), t, [](double v, const ImuSample& x) { return v < x.t; });
+  if (next == s.begin()) return {s.front().gyro, s.front().velocity};
+  if (next == s.end()) return {s.back().gyro, s.back().velocity};
+  const auto& p = *(next - 1);
+  const double u = (t - p.t) / (next->t - p.t);
+  return {p.gyro + u * (next->gyro - p.gyro), p.velocity + u * (next->velocity - p.velocity)};
+}
+
+// ------------------------------------------------------------------------------- registration
+
+using Points = std::vector<Eigen::Vector3f>;
+
+// Runs body(begin, end, slot) over [0, n) split into `threads` contiguous chunks.
+template <class Body>
+void parallelFor(std::size_t n, int threads, const Body& body) {
+  const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(threads, n / 256 + 1));
+  if (chunks == 1) return body(std::size_t{0}, n, std::size_t{0});
+  std::vector<std::thread> workers;
+  for (std::size_t c = 1; c < chunks; ++c)
+    workers.emplace_back([&, c] { body(n * c / chunks, n * (c + 1) / chunks, c); });
+  body(0, n / chunks, 0);
+  for (auto& w : workers) w.join();
+}
+
+Points usablePoints(const Cloud& cloud, const std::vector<char>* exclude, const char* name) {
+  if (exclude && exclude->size() != cloud.size())
+    throw std::invalid_argument(std::string("alignFrames: exclude mask of ") + name + " has " +
+                                std::to_string(exclude->size()) + " entries for " +
+                                std::to_string(cloud.size()) + " points");
+  Points out;
+  out.reserve(cloud.size());
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (pcl::isFinite(cloud[i]) && !(exclude && (*exclude)[i])) out.push_back(cloud[i].getVector3fMap());
+  return out;
+}
+
+// One centroid per occupied voxel, in order of first appearance.
+Points voxelDownsample(const Points& points, double voxel) {
+  constexpr int64_t kOffset = 1 << 20;
+  constexpr uint64_t kMask = (1u << 21) - 1;
+  std::unordered_map<uint64_t, uint32_t> slot;
+  slot.reserve(points.size() / 2);
+  std::vector<Eigen::Vector4d> sums;
+  const double inv = 1.0 / voxel;
+  for (const auto& p : points) {
+    uint64_t key = 0;
+    for (int a = 0; a < 3; ++a)
+      key = (key << 21) |
+            (static_cast<uint64_t>(static_cast<int64_t>(std::floor(p[a] * inv)) + kOffset) & kMask);
+    const auto [it, added] = slot.try_emplace(key, static_cast<uint32_t>(sums.size()));
+    if (added) sums.emplace_back(Eigen::Vector4d::Zero());
+    sums[it->second] += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+  }
+  Points out;
+  out.reserve(sums.size());
+  for (const auto& s : sums) out.emplace_back((s.head<3>() / s.w()).cast<float>());
+  return out;
+}
+
+Points withoutGround(const Points& points, const AlignParams& params, std::vector<std::string>& warnings,
+                     const char* name) {
+  Cloud cloud;
+  cloud.reserve(points.size());
+  for (const auto& p : points) cloud.push_back(Point{p.x(), p.y(), p.z(), 0.f});
+  Indices all(points.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  GroundParams ground;
+  ground.distance_threshold = params.ground_threshold;
+  ground.max_iterations = 200;
+  ground.max_planes = 1;
+  ground.min_plane_points = std::max(30, static_cast<int>(points.size() / 50));
+  ground.horizontal_only = true;
+  ground.max_tilt_deg = params.ground_max_tilt_deg;
+  const GroundResult result = removeGround(cloud, all, ground);
+  for (const auto& w : result.warnings)
+    warnings.push_back(std::string("registration, frame ") + name + ": " + w);
+  Points out;
+  out.reserve(result.rest.size());
+  for (int i : result.rest) out.push_back(points[static_cast<std::size_t>(i)]);
+  return out;
+}
+
+// A level's target: points, a k-d tree over them and a plane normal per point (zero if none).
+struct Target {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  Points normals;
+
+  Target(const Points& points, double voxel, int neighbours, int threads) {
+    cloud->reserve(points.size());
+    for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    tree.setInputCloud(cloud);
+    normals.assign(points.size(), Eigen::Vector3f::Zero());
+    const float maxDist2 = static_cast<float>(9.0 * voxel * voxel);
+    parallelFor(points.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t) {
+      pcl::Indices idx;
+      std::vector<float> d2;
+      for (std::size_t i = begin; i < end; ++i) {
+        const int found = tree.nearestKSearch((*cloud)[i], neighbours, idx, d2);
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+        int n = 0;
+        for (int k = 0; k < found; ++k) {
+          if (d2[k] > maxDist2) break;
+          const Eigen::Vector3d q = points[static_cast<std::size_t>(idx[k])].cast<double>();
+          mean += q;
+          second += q * q.transpose();
+          ++n;
+        }
+        if (n < 5) continue;
+        mean /= n;
+        const Eigen::Matrix3d cov = second / n - mean * mean.transpose();
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+        eig.computeDirect(cov);
+        normals[i] = eig.eigenvectors().col(0).cast<float>();
+      }
+    });
+  }
+};
+
+struct Correspondences {
+  Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+  std::size_t matched = 0;  // within the correspondence distance
+  double sq_residual = 0;   // point-to-plane, over matched points with a normal
+  std::size_t planar = 0;
+
+  void add(const Correspondences& o) {
+    H += o.H;
+    g += o.g;
+    matched += o.matched;
+    sq_residual += o.sq_residual;
+    planar += o.planar;
+  }
+};
+
+Correspondences correspond(const Target& target, const Points& source, const Eigen::Matrix4d& T,
+                           double maxDist, double kernel, int threads) {
+  const Eigen::Matrix3f R = T.topLeftCorner<3, 3>().cast<float>();
+  const Eigen::Vector3f t = T.topRightCorner<3, 1>().cast<float>();
+  const float maxDist2 = static_cast<float>(maxDist * maxDist);
+  const double c2 = kernel * kernel;
+  std::vector<Correspondences> parts(static_cast<std::size_t>(std::max(1, threads)));
+  parallelFor(source.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t slot) {
+    Correspondences& acc = parts[slot];
+    pcl::Indices idx(1);
+    std::vector<float> d2(1);
+    pcl::PointXYZ query;
+    for (std::size_t i = begin; i < end; ++i) {
+      const Eigen::Vector3f p = R * source[i] + t;
+      query.getVector3fMap() = p;
+      if (target.tree.nearestKSearch(query, 1, idx, d2) < 1 || d2[0] > maxDist2) continue;
+      ++acc.matched;
+      const auto j = static_cast<std::size_t>(idx[0]);
+      const Eigen::Vector3d n = target.normals[j].cast<double>();
+      if (n.squaredNorm() == 0) continue;
+      const Eigen::Vector3d pd = p.cast<double>();
+      const double r = n.dot(pd - (*target.cloud)[j].getVector3fMap().cast<double>());
+      const double w = c2 / (c2 + r * r);
+      Eigen::Matrix<double, 6, 1> J;
+      J << pd.cross(n), n;
+      acc.H.selfadjointView<Eigen::Upper>().rankUpdate(J, w * w);
+      acc.g += w * w * r * J;
+      acc.sq_residual += r * r;
+      ++acc.planar;
+    }
+  });
+  Correspondences total;
+  for (const auto& p : parts) total.add(p);
+  total.H = total.H.selfadjointView<Eigen::Upper>();
+  return total;
+}
+
+}  // namespace
+
+std::vector<ImuSample> readImuCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open IMU file");
+  const std::string kHeader = "time,wx,wy,wz,vx,vy,vz";
+  std::string line;
+  if (!std::getline(in, line))
+    throw std::runtime_error(path + ":1: empty file, expected the header " + kHeader);
+  std::string header;
+  for (char ch : line)
+    if (ch != ' ' && ch != '\t' && ch != '\r') header += ch;
+  if (header != kHeader) throw std::runtime_error(path + ":1: expected the header " + kHeader);
+  std::vector<ImuSample> samples;
+  for (int lineNo = 2; std::getline(in, line); ++lineNo) {
+    const std::string where = path + ":" + std::to_string(lineNo) + ": ";
+    std::string_view rest = trim(line);
+    if (rest.empty()) continue;
+    double v[7];
+    int count = 0;
+    while (true) {
+      const auto comma = rest.find(',');
+      const std::string_view field = trim(rest.substr(0, comma));
+      if (count < 7) {
+        const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v[count]);
+        if (field.empty() || ec != std::errc() || end != field.data() + field.size() ||
+            !std::isfinite(v[count]))
+          throw std::runtime_error(where + "field " + std::to_string(count + 1) + " ('" + std::string(field) +
+                                   "') is not a finite number");
+      }
+      ++count;
+      if (comma == std::string_view::npos) break;
+      rest = rest.substr(comma + 1);
+    }
+    if (count != 7)
+      throw std::runtime_error(where + "expected 7 values (" + kHeader + "), got " + std::to_string(count));
+    if (!samples.empty() && !(v[0] > samples.back().t))
+      throw std::runtime_error(where + "time " + number(v[0]) + " s does not increase (previous " +
+                               number(samples.back().t) + " s)");
+    samples.push_back({v[0], Eigen::Vector3d(v[1], v[2], v[3]), Eigen::Vector3d(v[4], v[5], v[6])});
+  }
+  if (in.bad()) throw std::runtime_error(path + ": read error");
+  if (samples.empty()) throw std::runtime_error(path + ": no IMU samples after the header");
+  return samples;
+}
+
+Eigen::Matrix4d integrateImu(const std::vector<ImuSample>& samples, double timeA, double timeB) {
+  if (!std::isfinite(timeA) || !std::isfinite(timeB))
+    throw std::invalid_argument("integrateImu: frame times must be finite");
+  if (timeB < timeA) return integrateImu(samples, timeB, timeA).inverse();
+  if (samples.empty()) throw std::invalid_argument("integrateImu: no IMU samples");
+  for (std::size_t i = 1; i < samples.size(); ++i)
+    if (!(samples[i].t > samples[i - 1].t))
+      throw std::invalid_argument("integrateImu: sample times must increase (sample " + std::to_string(i) +
+                                  ")");
+  constexpr double kSlack = 1e-6;  // s, rounding of written times
+  if (samples.front().t > timeA + kSlack || samples.back().t < timeB - kSlack)
+    throw std::invalid_argument("integrateImu: IMU samples cover [" + number(samples.front().t) + ", " +
+                                number(samples.back().t) + "] s, not [" + number(timeA) + ", " +
+                                number(timeB) + "] s");
+  std::vector<double> knots{timeA};
+  for (const auto& s : samples)
+    if (s.t > timeA && s.t < timeB) knots.push_back(s.t);
+  knots.push_back(timeB);
+
+  // Pose of the sensor at time t in the frame at timeA: dR/dt = R [w]x, dp/dt = R v.
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  ImuAt at0 = interpolate(samples, knots.front());
+  for (std::size_t k = 1; k < knots.size(); ++k) {
+    const double h = knots[k] - knots[k - 1];
+    const ImuAt at1 = interpolate(samples, knots[k]);
+    if (h > 0) {
+      // Integrals of the linearly varying rate over the first half and the whole step.
+      const Eigen::Matrix3d Rmid = R * expSO3(h / 8.0 * (3.0 * at0.gyro + at1.gyro));
+      const Eigen::Matrix3d R1 = R * expSO3(h / 2.0 * (at0.gyro + at1.gyro));
+      const Eigen::Vector3d vmid = 0.5 * (at0.velocity + at1.velocity);
+      p += h / 6.0 * (R * at0.velocity + 4.0 * Rmid * vmid + R1 * at1.velocity);
+      R = R1;
+    }
+    at0 = at1;
+  }
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = R;
+  T.topRightCorner<3, 1>() = p;
+  return T;
+}
+
+std::vector<std::string> AlignParams::validate() const {
+  std::vector<std::string> bad;
+  auto check = [&](bool ok, const std::string& message) {
+    if (!ok) bad.push_back(message);
+  };
+  check(voxel >= 0.05 && voxel <= 10, "voxel must be in [0.05, 10] m");
+  check(levels >= 1 && levels <= 5, "levels must be in [1, 5]");
+  check(max_iterations >= 1 && max_iterations <= 1000, "max_iterations must be in [1, 1000]");
+  check(max_correspondence > 0 && max_correspondence <= 50, "max_correspondence must be in (0, 50] m");
+  check(kernel_share > 0 && kernel_share <= 1, "kernel_share must be in (0, 1]");
+  check(normal_neighbours >= 5 && normal_neighbours <= 100, "normal_neighbours must be in [5, 100]");
+  check(convergence_rotation > 0, "convergence_rotation must be > 0 rad");
+  check(convergence_translation > 0, "convergence_translation must be > 0 m");
+  check(ground_threshold >= 0.01 && ground_threshold <= 2, "ground_threshold must be in [0.01, 2] m");
+  check(ground_max_tilt_deg >= 0 && ground_max_tilt_deg <= 90, "ground_max_tilt_deg must be in [0, 90] deg");
+  check(min_fitness >= 0 && min_fitness <= 1, "min_fitness must be in [0, 1]");
+  check(max_rmse > 0, "max_rmse must be > 0 m");
+  check(threads >= 1 && threads <= 64, "threads must be in [1, 64]");
+  return bad;
+}
+
+AlignmentResult alignFrames(const Cloud& a, const Cloud& b, const Eigen::Matrix4d& initial,
+                            const AlignParams& params, const std::vector<char>* excludeA,
+                            const std::vector<char>* excludeB) {
+  if (const auto bad = params.validate(); !bad.empty())
+    throw std::invalid_argument("alignFrames: " + bad.front());
+  AlignmentResult result;
+  result.b_to_a = initial;
+
+  Points fineA = voxelDownsample(usablePoints(a, excludeA, "A"), params.voxel);
+  Points fineB = voxelDownsample(usablePoints(b, excludeB, "B"), params.voxel);
+  if (params.remove_ground) {
+    fineA = withoutGround(fineA, params, result.warnings, "A");
+    fineB = withoutGround(fineB, params, result.warnings, "B");
+  }
+  constexpr std::size_t kMinPoints = 50;
+  if (fineA.size() < kMinPoints || fineB.size() < kMinPoints) {
+    result.warnings.push_back("registration skipped: too few usable points (" + std::to_string(fineA.size()) +
+                              " in A, " + std::to_string(fineB.size()) + " in B), initial transform kept");
+    return result;
+  }
+
+  Eigen::Matrix4d T = initial;
+  for (int level = 0; level < params.levels; ++level) {
+    const double scale = std::ldexp(1.0, params.levels - 1 - level);
+    const double voxel = params.voxel * scale, maxDist = params.max_correspondence * scale;
+    const bool finest = level == params.levels - 1;
+    const Target target(finest ? fineA : voxelDownsample(fineA, voxel), voxel, params.normal_neighbours,
+                        params.threads);
+    const Points source = finest ? fineB : voxelDownsample(fineB, voxel);
+    bool converged = false;
+    for (int it = 0; it < params.max_iterations && !converged; ++it) {
+      const Correspondences c =
+          correspond(target, source, T, maxDist, params.kernel_share * maxDist, params.threads);
+      ++result.iterations;
+      if (c.planar < 6) break;
+      const Eigen::Matrix<double, 6, 6> H =
+          c.H +
+          1e-9 * c.H.trace() * Eigen::Matrix<double, 6, 6>::Identity();  // keeps degenerate scenes solvable
+      const Eigen::Matrix<double, 6, 1> delta = -H.ldlt().solve(c.g);
+      Eigen::Matrix4d update = Eigen::Matrix4d::Identity();
+      update.topLeftCorner<3, 3>() = expSO3(delta.head<3>());
+      update.topRightCorner<3, 1>() = delta.tail<3>();
+      T = update * T;
+      converged = delta.head<3>().norm() < params.convergence_rotation &&
+                  delta.tail<3>().norm() < params.convergence_translation;
+    }
+    if (finest) {
+      result.converged = converged;
+      const Correspondences c =
+          correspond(target, source, T, maxDist, params.kernel_share * maxDist, params.threads);
+      result.fitness = static_cast<double>(c.matched) / static_cast<double>(source.size());
+      result.rmse = c.planar > 0 ? std::sqrt(c.sq_residual / static_cast<double>(c.planar)) : 0.0;
+    }
+  }
+  result.b_to_a = T;
+  if (!result.converged)
+    result.warnings.push_back("registration did not converge in " + std::to_string(params.max_iterations) +
+                              " iterations at the finest level");
+  if (result.fitness < params.min_fitness)
+    result.warnings.push_back("registration fitness " + number(result.fitness) + " below " +
+                              number(params.min_fitness) + ": the B-to-A transform is doubtful");
+  if (result.rmse > params.max_rmse)
+    result.warnings.push_back("registration rmse " + number(result.rmse) + " m above " +
+                              number(params.max_rmse) + " m: the B-to-A transform is doubtful");
+  return result;
+}
+
+}  // namespace dor
