@@ -1,7 +1,6 @@
 #include "dor/core/EgoMotion.hpp"
 
 #include <pcl/common/point_tests.h>
-#include <pcl/kdtree/kdtree_flann.h>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -12,7 +11,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <unordered_map>
 
 #include "dor/core/Stages.hpp"
 
@@ -82,22 +80,73 @@ Points usablePoints(const Cloud& cloud, const std::vector<char>* exclude, const 
   return out;
 }
 
+// Open-addressing hash from a voxel key to a value; keys are packed integer cell coordinates.
+class CellMap {
+ public:
+  explicit CellMap(std::size_t expected) {
+    std::size_t size = 16;
+    while (size < 2 * expected) size *= 2;
+    keys_.assign(size, kEmpty);
+    values_.resize(size);
+    mask_ = size - 1;
+  }
+  // The value slot for `key`, inserted (value-initialised) when new; `added` tells which.
+  uint32_t& at(uint64_t key, bool& added) {
+    std::size_t i = hash(key) & mask_;
+    while (keys_[i] != kEmpty && keys_[i] != key) i = (i + 1) & mask_;
+    added = keys_[i] == kEmpty;
+    if (added) {
+      keys_[i] = key;
+      values_[i] = 0;
+    }
+    return values_[i];
+  }
+  const uint32_t* find(uint64_t key) const {
+    for (std::size_t i = hash(key) & mask_;; i = (i + 1) & mask_) {
+      if (keys_[i] == key) return &values_[i];
+      if (keys_[i] == kEmpty) return nullptr;
+    }
+  }
+
+ private:
+  static constexpr uint64_t kEmpty = ~uint64_t{0};
+  static uint64_t hash(uint64_t x) {
+    x ^= x >> 31;
+    x *= 0x7FB5D329728EA185ULL;
+    return x ^ (x >> 27);
+  }
+  std::vector<uint64_t> keys_;
+  std::vector<uint32_t> values_;
+  std::size_t mask_ = 0;
+};
+
+Eigen::Vector3i cellOf(const Eigen::Vector3f& p, float inv) {
+  return Eigen::Vector3i(static_cast<int>(std::floor(p.x() * inv)), static_cast<int>(std::floor(p.y() * inv)),
+                         static_cast<int>(std::floor(p.z() * inv)));
+}
+
+// 21 bits per axis: +-1e6 cells, far beyond any LiDAR range at the voxel sizes allowed.
+uint64_t cellKey(const Eigen::Vector3i& c) {
+  constexpr int64_t kOffset = 1 << 20;
+  constexpr uint64_t kMask = (uint64_t{1} << 21) - 1;
+  return ((static_cast<uint64_t>(c.x() + kOffset) & kMask) << 42) |
+         ((static_cast<uint64_t>(c.y() + kOffset) & kMask) << 21) |
+         (static_cast<uint64_t>(c.z() + kOffset) & kMask);
+}
+
 // One centroid per occupied voxel, in order of first appearance.
 Points voxelDownsample(const Points& points, double voxel) {
-  constexpr int64_t kOffset = 1 << 20;
-  constexpr uint64_t kMask = (1u << 21) - 1;
-  std::unordered_map<uint64_t, uint32_t> slot;
-  slot.reserve(points.size() / 2);
+  CellMap slot(points.size() / 4 + 16);
   std::vector<Eigen::Vector4d> sums;
-  const double inv = 1.0 / voxel;
+  const auto inv = static_cast<float>(1.0 / voxel);
+  bool added = false;
   for (const auto& p : points) {
-    uint64_t key = 0;
-    for (int a = 0; a < 3; ++a)
-      key = (key << 21) |
-            (static_cast<uint64_t>(static_cast<int64_t>(std::floor(p[a] * inv)) + kOffset) & kMask);
-    const auto [it, added] = slot.try_emplace(key, static_cast<uint32_t>(sums.size()));
-    if (added) sums.emplace_back(Eigen::Vector4d::Zero());
-    sums[it->second] += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
+    uint32_t& s = slot.at(cellKey(cellOf(p, inv)), added);
+    if (added) {
+      s = static_cast<uint32_t>(sums.size());
+      sums.emplace_back(Eigen::Vector4d::Zero());
+    }
+    sums[s] += Eigen::Vector4d(p.x(), p.y(), p.z(), 1.0);
   }
   Points out;
   out.reserve(sums.size());
@@ -105,65 +154,122 @@ Points voxelDownsample(const Points& points, double voxel) {
   return out;
 }
 
+// The ground plane is found on a coarse copy (RANSAC cost grows with the points) and removed
+// from the fine points by distance.
 Points withoutGround(const Points& points, const AlignParams& params, std::vector<std::string>& warnings,
                      const char* name) {
+  const Points coarse = voxelDownsample(points, std::max(1.0, params.voxel));
   Cloud cloud;
-  cloud.reserve(points.size());
-  for (const auto& p : points) cloud.push_back(Point{p.x(), p.y(), p.z(), 0.f});
-  Indices all(points.size());
+  cloud.reserve(coarse.size());
+  for (const auto& p : coarse) cloud.push_back(Point{p.x(), p.y(), p.z(), 0.f});
+  Indices all(coarse.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
   GroundParams ground;
   ground.distance_threshold = params.ground_threshold;
-  ground.max_iterations = 200;
+  ground.max_iterations = 100;
   ground.max_planes = 1;
-  ground.min_plane_points = std::max(30, static_cast<int>(points.size() / 50));
+  ground.min_plane_points = std::max(20, static_cast<int>(coarse.size() / 50));
   ground.horizontal_only = true;
   ground.max_tilt_deg = params.ground_max_tilt_deg;
   const GroundResult result = removeGround(cloud, all, ground);
   for (const auto& w : result.warnings)
     warnings.push_back(std::string("registration, frame ") + name + ": " + w);
+  if (result.planes.empty()) return points;
+  Eigen::Vector4f plane = result.planes.front();
+  plane /= plane.head<3>().norm();
+  const auto threshold = static_cast<float>(params.ground_threshold);
   Points out;
-  out.reserve(result.rest.size());
-  for (int i : result.rest) out.push_back(points[static_cast<std::size_t>(i)]);
+  out.reserve(points.size());
+  for (const auto& p : points)
+    if (std::abs(plane.head<3>().dot(p) + plane.w()) > threshold) out.push_back(p);
   return out;
 }
 
-// A level's target: points, a k-d tree over them and a plane normal per point (zero if none).
-struct Target {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  Points normals;
+// A level's target: its points bucketed in cubic cells of `cell` (>= the correspondence
+// distance, so a nearest neighbour within it lies in the 27 cells around the query), and a
+// plane normal per point from its neighbours within `cell` (zero when there are too few).
+class Target {
+ public:
+  Target(const Points& points, double cell, int threads)
+      : inv_(static_cast<float>(1.0 / cell)), cells_(points.size() + 16) {
+    std::vector<uint32_t> cellOfPoint(points.size());
+    std::vector<uint32_t> counts;
+    bool added = false;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      uint32_t& c = cells_.at(cellKey(cellOf(points[i], inv_)), added);
+      if (added) {
+        c = static_cast<uint32_t>(counts.size());
+        counts.push_back(0);
+      }
+      cellOfPoint[i] = c;
+      ++counts[c];
+    }
+    begin_.assign(counts.size() + 1, 0);
+    for (std::size_t c = 0; c < counts.size(); ++c) begin_[c + 1] = begin_[c] + counts[c];
+    points_.resize(points.size());
+    std::vector<uint32_t> fill(begin_.begin(), begin_.end() - 1);
+    for (std::size_t i = 0; i < points.size(); ++i) points_[fill[cellOfPoint[i]]++] = points[i];
 
-  Target(const Points& points, double voxel, int neighbours, int threads) {
-    cloud->reserve(points.size());
-    for (const auto& p : points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-    tree.setInputCloud(cloud);
-    normals.assign(points.size(), Eigen::Vector3f::Zero());
-    const float maxDist2 = static_cast<float>(9.0 * voxel * voxel);
-    parallelFor(points.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t) {
-      pcl::Indices idx;
-      std::vector<float> d2;
-      for (std::size_t i = begin; i < end; ++i) {
-        const int found = tree.nearestKSearch((*cloud)[i], neighbours, idx, d2);
-        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    normals_.assign(points_.size(), Eigen::Vector3f::Zero());
+    const float radius2 = static_cast<float>(cell * cell);
+    parallelFor(points_.size(), threads, [&](std::size_t first, std::size_t last, std::size_t) {
+      for (std::size_t i = first; i < last; ++i) {
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
         Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
         int n = 0;
-        for (int k = 0; k < found; ++k) {
-          if (d2[k] > maxDist2) break;
-          const Eigen::Vector3d q = points[static_cast<std::size_t>(idx[k])].cast<double>();
-          mean += q;
-          second += q * q.transpose();
-          ++n;
-        }
+        forNeighbourCells(points_[i], [&](uint32_t b, uint32_t e) {
+          for (uint32_t j = b; j < e; ++j)
+            if ((points_[j] - points_[i]).squaredNorm() <= radius2) {
+              const Eigen::Vector3d q = (points_[j] - points_[i]).cast<double>();
+              sum += q;
+              second += q * q.transpose();
+              ++n;
+            }
+        });
         if (n < 5) continue;
-        mean /= n;
-        const Eigen::Matrix3d cov = second / n - mean * mean.transpose();
+        const Eigen::Vector3d mean = sum / n;
         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-        eig.computeDirect(cov);
-        normals[i] = eig.eigenvectors().col(0).cast<float>();
+        eig.computeDirect(second / n - mean * mean.transpose());
+        normals_[i] = eig.eigenvectors().col(0).cast<float>();
       }
     });
   }
+
+  // Index of the nearest point within sqrt(maxDist2) (<= cell), or -1.
+  int nearest(const Eigen::Vector3f& q, float maxDist2) const {
+    int best = -1;
+    float bestD2 = maxDist2;
+    forNeighbourCells(q, [&](uint32_t b, uint32_t e) {
+      for (uint32_t j = b; j < e; ++j) {
+        const float d2 = (points_[j] - q).squaredNorm();
+        if (d2 <= bestD2) {
+          bestD2 = d2;
+          best = static_cast<int>(j);
+        }
+      }
+    });
+    return best;
+  }
+
+  const Eigen::Vector3f& point(int i) const { return points_[static_cast<std::size_t>(i)]; }
+  const Eigen::Vector3f& normal(int i) const { return normals_[static_cast<std::size_t>(i)]; }
+
+ private:
+  template <class Visit>
+  void forNeighbourCells(const Eigen::Vector3f& q, const Visit& visit) const {
+    const Eigen::Vector3i c = cellOf(q, inv_);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+          if (const uint32_t* slot = cells_.find(cellKey(c + Eigen::Vector3i(dx, dy, dz))))
+            visit(begin_[*slot], begin_[*slot + 1]);
+  }
+
+  float inv_;
+  CellMap cells_;
+  std::vector<uint32_t> begin_;  // points of cell c: [begin_[c], begin_[c + 1])
+  Points points_;                // sorted by cell
+  Points normals_;
 };
 
 struct Correspondences {
@@ -186,24 +292,21 @@ Correspondences correspond(const Target& target, const Points& source, const Eig
                            double maxDist, double kernel, int threads) {
   const Eigen::Matrix3f R = T.topLeftCorner<3, 3>().cast<float>();
   const Eigen::Vector3f t = T.topRightCorner<3, 1>().cast<float>();
-  const float maxDist2 = static_cast<float>(maxDist * maxDist);
+  const auto maxDist2 = static_cast<float>(maxDist * maxDist);
   const double c2 = kernel * kernel;
-  std::vector<Correspondences> parts(static_cast<std::size_t>(std::max(1, threads)));
-  parallelFor(source.size(), threads, [&](std::size_t begin, std::size_t end, std::size_t slot) {
+  std::vector<Correspondences> parts(static_cast<std::size_t>(threads));
+  parallelFor(source.size(), threads, [&](std::size_t first, std::size_t last, std::size_t slot) {
     Correspondences& acc = parts[slot];
-    pcl::Indices idx(1);
-    std::vector<float> d2(1);
-    pcl::PointXYZ query;
-    for (std::size_t i = begin; i < end; ++i) {
+    for (std::size_t i = first; i < last; ++i) {
       const Eigen::Vector3f p = R * source[i] + t;
-      query.getVector3fMap() = p;
-      if (target.tree.nearestKSearch(query, 1, idx, d2) < 1 || d2[0] > maxDist2) continue;
+      const int j = target.nearest(p, maxDist2);
+      if (j < 0) continue;
       ++acc.matched;
-      const auto j = static_cast<std::size_t>(idx[0]);
-      const Eigen::Vector3d n = target.normals[j].cast<double>();
+      const Eigen::Vector3d n = target.normal(j).cast<double>();
       if (n.squaredNorm() == 0) continue;
       const Eigen::Vector3d pd = p.cast<double>();
-      const double r = n.dot(pd - (*target.cloud)[j].getVector3fMap().cast<double>());
+      const double r = n.dot(pd - target.point(j).cast<double>());
+      // Geman-McClure: far residuals (moving objects, new structure) fade out smoothly.
       const double w = c2 / (c2 + r * r);
       Eigen::Matrix<double, 6, 1> J;
       J << pd.cross(n), n;
@@ -317,7 +420,6 @@ std::vector<std::string> AlignParams::validate() const {
   check(max_iterations >= 1 && max_iterations <= 1000, "max_iterations must be in [1, 1000]");
   check(max_correspondence > 0 && max_correspondence <= 50, "max_correspondence must be in (0, 50] m");
   check(kernel_share > 0 && kernel_share <= 1, "kernel_share must be in (0, 1]");
-  check(normal_neighbours >= 5 && normal_neighbours <= 100, "normal_neighbours must be in [5, 100]");
   check(convergence_rotation > 0, "convergence_rotation must be > 0 rad");
   check(convergence_translation > 0, "convergence_translation must be > 0 m");
   check(ground_threshold >= 0.01 && ground_threshold <= 2, "ground_threshold must be in [0.01, 2] m");
@@ -354,7 +456,7 @@ AlignmentResult alignFrames(const Cloud& a, const Cloud& b, const Eigen::Matrix4
     const double scale = std::ldexp(1.0, params.levels - 1 - level);
     const double voxel = params.voxel * scale, maxDist = params.max_correspondence * scale;
     const bool finest = level == params.levels - 1;
-    const Target target(finest ? fineA : voxelDownsample(fineA, voxel), voxel, params.normal_neighbours,
+    const Target target(finest ? fineA : voxelDownsample(fineA, voxel), std::max(maxDist, 2.0 * voxel),
                         params.threads);
     const Points source = finest ? fineB : voxelDownsample(fineB, voxel);
     bool converged = false;

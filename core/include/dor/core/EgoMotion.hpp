@@ -36,7 +36,6 @@ struct AlignParams {
   int max_iterations = 30;          // Gauss-Newton iterations per level, [1, 1000]
   double max_correspondence = 1.0;  // m, finest-level correspondence distance, (0, 50]
   double kernel_share = 0.3;        // Geman-McClure scale as a share of the correspondence distance, (0, 1]
-  int normal_neighbours = 12;       // neighbours for the target's plane normals, [5, 100]
   double convergence_rotation = 1e-5;     // rad, an update below this and ...
   double convergence_translation = 1e-4;  // m, ... this ends a level, > 0
 
