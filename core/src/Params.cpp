@@ -36,13 +36,19 @@ void visitParams(Params& p, Visitor&& v) {
   v("change", "image_window", p.change.image_window, 0, 10, "cells");
   v("change", "visibility_margin", p.change.visibility_margin, 0, 10, "m");
   v("change", "visibility_margin_per_m", p.change.visibility_margin_per_m, 0, 1, "m/m");
+  v("change", "max_speed", p.change.max_speed, 0, 200, "m/s");
+  v("change", "default_gap", p.change.default_gap, 0.001, 10, "s");
+  v("change", "min_track_points", p.change.min_track_points, 1, 1e7, "points");
+  v("change", "max_track_extent", p.change.max_track_extent, 0, 1000, "m");
+  v("change", "min_track_thickness", p.change.min_track_thickness, 0, 10, "m");
   v("decision", "displaced_share", p.decision.displaced_share, 0, 1, "");
   v("decision", "min_cluster_points", p.decision.min_cluster_points, 1, 1e7, "points");
   v("decision", "min_observed_share", p.decision.min_observed_share, 0, 1, "");
   v("decision", "stationary_speed", p.decision.stationary_speed, 0, 100, "m/s");
   v("decision", "fast_speed", p.decision.fast_speed, 0, 100, "m/s");
-  v("decision", "max_speed", p.decision.max_speed, 0, 200, "m/s");
-  v("decision", "default_gap", p.decision.default_gap, 0.001, 10, "s");
+  v("decision", "motion_cue", p.decision.motion_cue, 0, 1, "");
+  v("decision", "moving_speed", p.decision.moving_speed, 0, 100, "m/s");
+  v("decision", "min_motion_inliers", p.decision.min_motion_inliers, 0, 1, "");
   v("", "keep_noise", p.keep_noise, 0, 1, "");
 }
 

@@ -2,6 +2,7 @@
 
 #include <pcl/common/point_tests.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <nlohmann/json.hpp>
@@ -76,7 +77,9 @@ struct FrameStages {
   OutlierResult outliers;
   GroundResult ground;
   std::vector<Indices> clusters;
-  std::vector<Evidence> evidence;  // per point of `ground.rest`, by position
+  std::vector<Evidence> evidence;     // per point of `ground.rest`, by position
+  std::vector<int> partner;           // per cluster: the other frame's cluster it matches, or -1
+  std::vector<ClusterMotion> motion;  // per cluster: its translation onto that partner
 };
 
 struct IncrementalPipeline::State {
@@ -124,37 +127,63 @@ double timed(F&& f) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-double gapSeconds(const FramePair& pair, const DecisionParams& d) {
+double gapSeconds(const FramePair& pair, const ChangeParams& c) {
   if (pair.a.timestamp && pair.b.timestamp && *pair.b.timestamp != *pair.a.timestamp)
     return std::abs(*pair.b.timestamp - *pair.a.timestamp);
-  return d.default_gap;
+  return c.default_gap;
 }
 
-// Pairs each cluster with the nearest cluster of the other frame (dynamic ones with dynamic
-// ones first) and classifies its speed from the centroid shift.
-void estimateMotion(std::vector<Cluster>& clusters, double gap, const DecisionParams& d) {
-  const double maxShift = d.max_speed * gap;
-  for (auto& c : clusters) {
-    const Cluster* best = nullptr;
-    double bestDistance = maxShift;
-    for (int pass = 0; pass < 2 && !best; ++pass) {
-      for (const auto& other : clusters) {
-        if (other.frame == c.frame || (pass == 0 && other.dynamic != c.dynamic)) continue;
-        const double ratio =
-            static_cast<double>(other.indices.size()) / static_cast<double>(c.indices.size());
-        if (ratio < 0.25 || ratio > 4) continue;
-        const double distance = (other.centroid - c.centroid).norm();
-        if (distance < bestDistance) bestDistance = distance, best = &other;
-      }
+Eigen::Vector3f centroidOf(const Cloud& cloud, const Indices& members) {
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  for (int i : members) sum += cloud[static_cast<std::size_t>(i)].getVector3fMap();
+  return sum / static_cast<float>(members.size());
+}
+
+// Pairs each cluster with the nearest similar-sized cluster of the other frame and registers
+// it there, giving its translation between the frames.
+void trackClusters(FrameStages& self, const FrameStages& other, double maxShift, const ChangeParams& params) {
+  auto trackable = [&](const Cloud& cloud, const Indices& members) {
+    if (static_cast<int>(members.size()) < params.min_track_points) return false;
+    Eigen::Vector2f lo = Eigen::Vector2f::Constant(INFINITY), hi = -lo, mean = Eigen::Vector2f::Zero();
+    for (int i : members) {
+      const Eigen::Vector2f p = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>();
+      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p), mean += p;
     }
-    if (!best) continue;
-    c.match = best->id;
-    c.displacement = c.frame == 0 ? Eigen::Vector3f(best->centroid - c.centroid)
-                                  : Eigen::Vector3f(c.centroid - best->centroid);
-    c.speed = c.displacement.norm() / gap;
-    c.motion = c.speed < d.stationary_speed ? MotionClass::Stationary
-               : c.speed < d.fast_speed     ? MotionClass::SlowMoving
-                                            : MotionClass::FastMoving;
+    if ((hi - lo).maxCoeff() > params.max_track_extent) return false;
+    // A flat cluster (one face of a wall or a car) slides along itself: its motion is unobservable.
+    mean /= static_cast<float>(members.size());
+    Eigen::Matrix2f covariance = Eigen::Matrix2f::Zero();
+    for (int i : members) {
+      const Eigen::Vector2f d = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>() - mean;
+      covariance += d * d.transpose();
+    }
+    covariance /= static_cast<float>(members.size());
+    const float minorSpread =
+        std::sqrt(std::max(0.f, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f>(covariance).eigenvalues()(0)));
+    return minorSpread >= params.min_track_thickness;
+  };
+  std::vector<char> otherTrackable;
+  for (const auto& c : other.clusters) otherTrackable.push_back(trackable(*other.cloud, c));
+  std::vector<Eigen::Vector3f> mine, theirs;
+  for (const auto& c : self.clusters) mine.push_back(centroidOf(*self.cloud, c));
+  for (const auto& c : other.clusters) theirs.push_back(centroidOf(*other.cloud, c));
+  self.partner.assign(self.clusters.size(), -1);
+  self.motion.assign(self.clusters.size(), ClusterMotion{});
+  for (std::size_t k = 0; k < self.clusters.size(); ++k) {
+    if (!trackable(*self.cloud, self.clusters[k])) continue;
+    double best = maxShift;
+    for (std::size_t j = 0; j < other.clusters.size(); ++j) {
+      if (!otherTrackable[j]) continue;
+      const double ratio =
+          static_cast<double>(other.clusters[j].size()) / static_cast<double>(self.clusters[k].size());
+      const double distance = (theirs[j] - mine[k]).norm();
+      if (ratio < 0.25 || ratio > 4 || distance >= best) continue;
+      best = distance;
+      self.partner[k] = static_cast<int>(j);
+    }
+    if (self.partner[k] < 0) continue;
+    self.motion[k] = registerCluster(*self.cloud, self.clusters[k], *other.cloud,
+                                     other.clusters[static_cast<std::size_t>(self.partner[k])]);
   }
 }
 
@@ -229,6 +258,9 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     auto vacated = [](const std::vector<Evidence>& e) {
       return static_cast<std::size_t>(std::count(e.begin(), e.end(), Evidence::Vacated));
     };
+    const double maxShift = c.max_speed * gapSeconds(pair, c);
+    trackClusters(A, B, maxShift, c);
+    trackClusters(B, A, maxShift, c);
     s.stats[4].points_a = vacated(A.evidence);
     s.stats[4].points_b = vacated(B.evidence);
   });
@@ -237,6 +269,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   stage(5, [] {});  // timed below; the decision is cheap and always rebuilt into the result
   const double decisionMs = timed([&] {
     int nextId = 0;
+    const double gap = gapSeconds(pair, params.change);
     for (int f = 0; f < 2; ++f) {
       const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
       FrameLabels& out = f == 0 ? result.a : result.b;
@@ -249,7 +282,9 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         restPos[static_cast<std::size_t>(fs.ground.rest[k])] = static_cast<int>(k);
       for (int i : fs.ground.ground)
         out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Ground);
-      for (const Indices& members : fs.clusters) {
+      const int otherFirstId = f == 0 ? static_cast<int>(fs.clusters.size()) : 0;
+      for (std::size_t k = 0; k < fs.clusters.size(); ++k) {
+        const Indices& members = fs.clusters[k];
         Cluster c;
         c.id = nextId++;
         c.frame = f;
@@ -286,8 +321,23 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           return std::to_string(static_cast<int>(std::lround(100 * share))) + "%";
         };
         const DecisionParams& d = params.decision;
+        const ClusterMotion& motion = fs.motion[k];
+        if (fs.partner[k] >= 0) {
+          c.match = otherFirstId + fs.partner[k];
+          c.displacement = f == 0 ? motion.translation : Eigen::Vector3f(-motion.translation);
+          c.speed = c.displacement.head<2>().norm() / gap;
+          c.motion = c.speed < d.stationary_speed ? MotionClass::Stationary
+                     : c.speed < d.fast_speed     ? MotionClass::SlowMoving
+                                                  : MotionClass::FastMoving;
+        }
+        const bool trackedMoving = d.motion_cue && c.match >= 0 &&
+                                   motion.inlier_share >= d.min_motion_inliers && c.speed >= d.moving_speed;
         if (static_cast<int>(members.size()) < d.min_cluster_points) {
           c.reason = "too small to judge";
+        } else if (trackedMoving) {
+          c.dynamic = true;
+          c.reason = "tracked moving at " + std::to_string(c.speed).substr(0, 4) + " m/s (" +
+                     percent(motion.inlier_share) + " of points aligned)";
         } else if (c.judged == 0 || c.observed_share < d.min_observed_share) {
           c.reason = "not enough observed by the other frame (" + percent(c.observed_share) + " < " +
                      percent(d.min_observed_share) + "; " + std::to_string(c.occluded) + " occluded, " +
@@ -309,7 +359,6 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       }
     }
   });
-  estimateMotion(result.clusters, gapSeconds(pair, params.decision), params.decision);
   s.stats[5].name = kStages[5];
   s.stats[5].ms = decisionMs;
   s.stats[5].points_a = result.count(result.a, PointLabel::Dynamic);

@@ -144,6 +144,65 @@ std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, con
   return result;
 }
 
+ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
+                              const Indices& to, float inlierDistance, double minGain) {
+  ClusterMotion best;
+  if (from.empty() || to.empty()) return best;
+  pcl::search::KdTree<Point> tree(false);
+  tree.setInputCloud(toCloud.makeShared(), std::make_shared<pcl::Indices>(to.begin(), to.end()));
+  auto centroid = [](const Cloud& c, const Indices& idx) {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (int i : idx) sum += c[static_cast<std::size_t>(i)].getVector3fMap();
+    return Eigen::Vector3f(sum / static_cast<float>(idx.size()));
+  };
+  pcl::Indices nearest(1);
+  std::vector<float> d2(1);
+  auto align = [&](Eigen::Vector3f t) {
+    for (int iteration = 0; iteration < 15; ++iteration) {
+      const float gate = iteration < 5 ? 1.0f : 0.4f;
+      Eigen::Vector3f shift = Eigen::Vector3f::Zero();
+      int used = 0;
+      for (int i : from) {
+        Point p = fromCloud[static_cast<std::size_t>(i)];
+        p.getVector3fMap() += t;
+        if (tree.nearestKSearch(p, 1, nearest, d2) < 1 || d2[0] > gate * gate) continue;
+        shift += toCloud[static_cast<std::size_t>(nearest[0])].getVector3fMap() - p.getVector3fMap();
+        ++used;
+      }
+      if (used == 0) break;
+      shift /= static_cast<float>(used);
+      t += shift;
+      if (shift.norm() < 1e-3f) break;
+    }
+    return t;
+  };
+  auto score = [&](const Eigen::Vector3f& t) {
+    ClusterMotion m;
+    m.translation = t;
+    double sum = 0;
+    int inliers = 0;
+    for (int i : from) {
+      Point p = fromCloud[static_cast<std::size_t>(i)];
+      p.getVector3fMap() += t;
+      if (tree.nearestKSearch(p, 1, nearest, d2) < 1 || d2[0] > inlierDistance * inlierDistance) continue;
+      sum += d2[0];
+      ++inliers;
+    }
+    m.inlier_share = static_cast<double>(inliers) / static_cast<double>(from.size());
+    m.rmse = inliers ? std::sqrt(sum / inliers) : 0;
+    return m;
+  };
+  // Staying put is the null hypothesis: a shift must align clearly more points than none does.
+  const ClusterMotion still = score(Eigen::Vector3f::Zero());
+  best = still;
+  for (const Eigen::Vector3f& start : {Eigen::Vector3f(Eigen::Vector3f::Zero()),
+                                       Eigen::Vector3f(centroid(toCloud, to) - centroid(fromCloud, from))}) {
+    const ClusterMotion moved = score(align(start));
+    if (moved.inlier_share > std::max(best.inlier_share, still.inlier_share + minGain)) best = moved;
+  }
+  return best;
+}
+
 RangeImage::RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
                        double azimuthDeg, double elevationDeg)
     : origin_(origin), azRes_(azimuthDeg * M_PI / 180), elRes_(elevationDeg * M_PI / 180) {

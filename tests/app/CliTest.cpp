@@ -41,12 +41,15 @@ struct TempDir {
 
 const std::string kSequence = std::string(DOR_SHARED_DATA) + "/kitti-odometry/sequences/00";
 
-// Two small frames: ground and a box that moves 6 m.
+// Two small frames: ground, a wall behind, and a panel in front of it that moves 6 m.
 void writePair(const TempDir& dir) {
   dor::Cloud a, b;
   for (float x = -15; x <= 15; x += 0.3f)
     for (float y = -15; y <= 15; y += 0.3f)
       a.push_back(dor::Point{x, y, -1.7f, 0.1f}), b.push_back(dor::Point{x, y, -1.7f, 0.1f});
+  for (float x = -15; x <= 15; x += 0.1f)
+    for (float z = -1.6f; z <= 3; z += 0.1f)
+      a.push_back(dor::Point{x, 12, z, 0.3f}), b.push_back(dor::Point{x, 12, z, 0.3f});
   for (int i = 0; i < 41; ++i)
     for (int k = 0; k < 15; ++k) {
       const float x = 0.1f * i, z = -0.9f + 0.1f * k;

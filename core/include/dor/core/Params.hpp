@@ -44,6 +44,13 @@ struct ChangeParams {
   int image_window = 1;                   // cells searched around a ray in each direction, [0, 10]
   double visibility_margin = 0.3;         // m, a return this much farther means "seen through", [0, 10]
   double visibility_margin_per_m = 0.01;  // m per m of range added to the margin, [0, 1]
+  // Cluster tracking between the frames.
+  double max_speed = 40.0;       // m/s, farther clusters are not the same object, [0, 200]
+  double default_gap = 0.1;      // s, time between the frames when they carry no timestamps, [0.001, 10]
+  int min_track_points = 40;     // points, smaller clusters are not tracked, [1, 1e7]
+  double max_track_extent = 15;  // m, larger clusters (facades) are not tracked, [0, 1000]
+  double min_track_thickness =
+      0.1;  // m, flatter clusters (spread across their main axis) are not tracked, [0, 10]
 };
 
 struct DecisionParams {
@@ -52,11 +59,14 @@ struct DecisionParams {
   int min_cluster_points = 10;      // points, smaller clusters are never removed, [1, 1e7]
   double min_observed_share = 0.3;  // share of a cluster's points with evidence (matched or
                                     // vacated) needed to remove it, [0, 1]
-  // Speed classes, from the cluster's displacement between the frames.
+  // Speed classes, from the cluster's registered translation between the frames.
   double stationary_speed = 1.0;  // m/s, below: stationary, [0, 100]
   double fast_speed = 8.0;        // m/s, from here: fast-moving (between: slow-moving), [0, 100]
-  double max_speed = 40.0;        // m/s, farther matches between the frames are not the same object, [0, 200]
-  double default_gap = 0.1;       // s, time between the frames when they carry no timestamps, (0, 10]
+  // Motion cue: a tracked cluster that moved is dynamic even when its surface slides along
+  // itself (a long truck passing) and so leaves little space vacated.
+  bool motion_cue = true;
+  double moving_speed = 3.0;        // m/s, registered speed from which a cluster moves, [0, 100]
+  double min_motion_inliers = 0.6;  // share of points aligned by the registration, [0, 1]
 };
 
 struct PipelineParams {

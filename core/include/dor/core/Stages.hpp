@@ -53,6 +53,18 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
                                        const Eigen::Vector3f& queryOrigin,
                                        const Eigen::Vector3f& referenceOrigin);
 
+// Translation of one cluster between the frames by trimmed point-to-point ICP, tried from no
+// shift and from the centroid shift. No shift is the null hypothesis: a shift is kept only when
+// it aligns `minGain` more of the points (a wall seen over different lengths slides along
+// itself and must not look moving).
+struct ClusterMotion {
+  Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // m, maps `from` onto `to`
+  double inlier_share = 0;  // points of `from` within `inlier_distance` after alignment
+  double rmse = 0;          // m, over those points
+};
+ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
+                              const Indices& to, float inlierDistance = 0.15f, double minGain = 0.1);
+
 // A spherical range image: the nearest return per (azimuth, elevation) cell around an origin.
 class RangeImage {
  public:
