@@ -35,15 +35,15 @@ struct ClusterParams {
 struct ChangeParams {
   // Visibility-aware evidence (off: the paper's octree leaf occupancy alone).
   bool visibility = true;
-  double octree_resolution = 0.3;         // m, leaf size of the octree (paper mode), [0.01, 10]
-  bool neighbour_voxels = true;           // paper mode: a leaf counts as occupied when a neighbour is
-  double max_range = 0.0;                 // m, points beyond are not judged (0: no limit), [0, 1000]
-  double match_tolerance = 0.3;           // m, a point with a counterpart this near is matched, [0.01, 5]
-  double image_azimuth_deg = 0.2;         // deg, range image cell width, [0.01, 5]
-  double image_elevation_deg = 0.4;       // deg, range image cell height, [0.01, 5]
-  int image_window = 1;                   // cells searched around a ray in each direction, [0, 10]
-  double visibility_margin = 0.3;         // m, a return this much farther means "seen through", [0, 10]
-  double visibility_margin_per_m = 0.01;  // m per m of range added to the margin, [0, 1]
+  double octree_resolution = 0.3;          // m, leaf size of the octree (paper mode), [0.01, 10]
+  bool neighbour_voxels = true;            // paper mode: a leaf counts as occupied when a neighbour is
+  double max_range = 0.0;                  // m, points beyond are not judged (0: no limit), [0, 1000]
+  double match_tolerance = 0.3;            // m, a point with a counterpart this near is matched, [0.01, 5]
+  double image_azimuth_deg = 0.2;          // deg, range image cell width, [0.01, 5]
+  double image_elevation_deg = 0.4;        // deg, range image cell height, [0.01, 5]
+  int image_window = 1;                    // cells searched around a ray in each direction, [0, 10]
+  double visibility_margin = 0.3;          // m, a return this much farther means "seen through", [0, 10]
+  double visibility_margin_per_m = 0.003;  // m per m of range added to the margin, [0, 1]
   // Cluster tracking between the frames.
   double max_speed = 40.0;       // m/s, farther clusters are not the same object, [0, 200]
   double default_gap = 0.1;      // s, time between the frames when they carry no timestamps, [0.001, 10]
