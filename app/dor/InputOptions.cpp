@@ -12,10 +12,20 @@ void InputOptions::addTo(CLI::App& app) {
                  "text file with the 3x4 or 4x4 row-major transform that maps B into A");
   app.add_option("--sensor-origin", sensorOrigin, "sensor origin X,Y,Z (m) in each frame's coordinates");
   app.add_option("--params", paramsFile, "parameter JSON (see `dor params`)");
+  app.add_option("--imu", spec.imu, "IMU CSV (time,wx,wy,wz,vx,vy,vz) integrated into the B-to-A transform");
+  app.add_option("--time-a", timeA, "time of frame A (s), for --imu");
+  app.add_option("--time-b", timeB, "time of frame B (s), for --imu");
+  app.add_option("--align", align, "register B to A: auto (when no transform is given), refine, off")
+      ->check(CLI::IsMember({"auto", "refine", "off"}));
 }
 
 dor::InputSpec InputOptions::resolve() const {
   dor::InputSpec out = spec;
+  if (timeA) out.time_a = *timeA;
+  if (timeB) out.time_b = *timeB;
+  out.align = align == "refine" ? dor::InputSpec::Align::Refine
+              : align == "off"  ? dor::InputSpec::Align::Off
+                                : dor::InputSpec::Align::Auto;
   if (!pair.empty()) {
     if (spec.kitti.empty()) throw std::runtime_error("--pair needs --kitti");
     out.index_a = pair[0];

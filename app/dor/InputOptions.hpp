@@ -1,6 +1,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 
 #include "dor/core/Inputs.hpp"
@@ -12,6 +13,8 @@ struct InputOptions {
   std::vector<std::size_t> pair;  // --pair I J
   std::string sensorOrigin;       // "X,Y,Z"
   std::string paramsFile;
+  std::optional<double> timeA, timeB;
+  std::string align = "auto";
 
   void addTo(CLI::App& app);
   // Checks the combination and fills `spec`; throws std::runtime_error on a bad one.

@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 #include <stdexcept>
 
+#include "dor/core/EgoMotion.hpp"
 #include "dor/core/Kitti.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/Transforms.hpp"
@@ -11,6 +12,7 @@ namespace dor {
 
 FramePair loadFramePair(const InputSpec& spec) {
   FramePair pair;
+  auto& how = pair.transform;
   std::optional<KittiSequence> sequence;
   if (!spec.kitti.empty()) {
     if (!spec.a.empty() || !spec.b.empty())
@@ -31,15 +33,42 @@ FramePair loadFramePair(const InputSpec& spec) {
 
   if (!spec.pose_b_to_a.empty()) {
     pair.b_to_a = readMatrixFile(spec.pose_b_to_a);
+    how.source = "pose file";
+  } else if (!spec.imu.empty()) {
+    const auto ta = spec.time_a ? spec.time_a : pair.a.timestamp;
+    const auto tb = spec.time_b ? spec.time_b : pair.b.timestamp;
+    if (!ta || !tb)
+      throw std::runtime_error(spec.imu + ": frame times are needed (--time-a/--time-b or times.txt)");
+    try {
+      pair.b_to_a = integrateImu(readImuCsv(spec.imu), *ta, *tb);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(spec.imu + ": " + e.what());
+    }
+    pair.a.timestamp = ta;
+    pair.b.timestamp = tb;
+    how.source = "IMU";
   } else if (sequence && sequence->hasPoses()) {
     pair.b_to_a = sequence->transform(spec.index_a, spec.index_b);
+    how.source = "sequence poses";
   } else if (pair.a.viewpoint && pair.b.viewpoint) {
     pair.b_to_a = pair.a.viewpoint->inverse() * *pair.b.viewpoint;
-    // The VIEWPOINT poses already place each cloud; its sensor sits at the pose's origin.
-  } else {
+    how.source = "PCD viewpoints";
+  }
+  const bool given = !how.source.empty();
+  if ((!given && spec.align == InputSpec::Align::Auto) || spec.align == InputSpec::Align::Refine) {
+    const auto aligned = alignFrames(*pair.a.cloud, *pair.b.cloud, pair.b_to_a, AlignParams{});
+    pair.b_to_a = aligned.b_to_a;
+    how.registered = true;
+    how.fitness = aligned.fitness;
+    how.rmse = aligned.rmse;
+    how.source = given ? how.source + ", refined by registration" : "registration";
+    for (const auto& w : aligned.warnings) pair.warnings.push_back("registration: " + w);
+  } else if (!given) {
+    how.source = "identity";
     pair.warnings.push_back(
-        "no transform given (pose file, sequence poses or PCD VIEWPOINTs): identity used, as for a "
-        "stationary sensor");
+        "no transform given (pose file, sequence poses, IMU or PCD VIEWPOINTs) and registration off: "
+        "identity "
+        "used, as for a stationary sensor");
   }
   return pair;
 }

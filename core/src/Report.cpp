@@ -33,6 +33,9 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
     for (int c = 0; c < 4; ++c) transform.back().push_back(result.b_to_a(r, c));
   }
   report["b_to_a"] = transform;
+  report["transform_source"] = pair.transform.source;
+  if (pair.transform.registered)
+    report["registration"] = {{"fitness", pair.transform.fitness}, {"rmse", pair.transform.rmse}};
   report["parameters"] = toJson(params);
   report["counts"] = {{"a", labelCounts(result, result.a)}, {"b", labelCounts(result, result.b)}};
   nlohmann::json stages = nlohmann::json::array();

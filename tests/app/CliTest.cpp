@@ -71,9 +71,10 @@ TEST(Cli, ParamsPrintsTheDefaultsAsJson) {
 TEST(Cli, RunWritesEveryOutput) {
   TempDir dir;
   writePair(dir);
-  const auto r = runDor("run --a " + (dir / "a.bin") + " --b " + (dir / "b.bin") + " --out " + (dir / "out"));
+  const auto r = runDor("run --a " + (dir / "a.bin") + " --b " + (dir / "b.bin") + " --out " + (dir / "out") +
+                        " --align off");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("identity"), std::string::npos);  // no transform given: warned
+  EXPECT_NE(r.out.find("identity"), std::string::npos);  // no transform, no registration: warned
   for (const char* name : {"static_a.pcd", "dynamic_a.pcd", "labels_a.bin", "labels_b.bin", "report.json"})
     EXPECT_TRUE(fs::exists(dir / ("out/" + std::string(name)))) << name;
   const auto labels = dor::readLabels(dir / "out/labels_a.bin");

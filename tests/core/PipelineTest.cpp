@@ -163,7 +163,7 @@ TEST(Pipeline, OutputsAndOverride) {
   fs::remove_all(dir);
 }
 
-TEST(Inputs, IdentityIsUsedWithAWarningWhenNothingIsGiven) {
+TEST(Inputs, WithoutTransformRegistrationOrIdentityWithAWarning) {
   const fs::path dir = fs::temp_directory_path() / "dor_inputs_test";
   fs::create_directories(dir);
   const Scene scene = makeScene();
@@ -172,10 +172,14 @@ TEST(Inputs, IdentityIsUsedWithAWarningWhenNothingIsGiven) {
   InputSpec spec;
   spec.a = (dir / "a.bin").string();
   spec.b = (dir / "b.bin").string();
+  spec.align = InputSpec::Align::Off;
   auto pair = loadFramePair(spec);
   EXPECT_TRUE(pair.b_to_a.isIdentity());
+  EXPECT_EQ(pair.transform.source, "identity");
   ASSERT_EQ(pair.warnings.size(), 1u);
   EXPECT_NE(pair.warnings[0].find("identity"), std::string::npos);
+  spec.align = InputSpec::Align::Auto;  // the default: register instead
+  EXPECT_TRUE(loadFramePair(spec).transform.registered);
   spec.sensor_origin = Eigen::Vector3f(1.35f, 0, 1.6f);
   pair = loadFramePair(spec);
   EXPECT_FLOAT_EQ(pair.b.sensor_origin.z(), 1.6f);

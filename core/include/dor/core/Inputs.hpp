@@ -14,6 +14,11 @@ struct InputSpec {
   std::size_t index_a = 0, index_b = 1;          // scans of the sequence
   std::string pose_b_to_a;                       // text file with a 3x4 or 4x4 row-major matrix
   std::optional<Eigen::Vector3f> sensor_origin;  // m, overrides the frames' own origin
+  std::string imu;                               // CSV of angular rate and velocity (see readImuCsv)
+  std::optional<double> time_a, time_b;          // s, frame times for the IMU (default: times.txt)
+  // Registration of B to A: Auto registers when no transform, pose or IMU is given (instead of
+  // identity); Refine also refines a given one; Off never registers.
+  enum class Align { Auto, Refine, Off } align = Align::Auto;
 };
 
 // Reads both frames and works out the B-to-A transform: the pose file, else the sequence's

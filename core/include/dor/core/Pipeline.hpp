@@ -24,6 +24,11 @@ struct FramePair {
   Frame a, b;
   Eigen::Matrix4d b_to_a = Eigen::Matrix4d::Identity();
   std::vector<std::string> warnings;  // from assembling the pair (e.g. identity transform used)
+  struct Provenance {
+    std::string source;  // "pose file", "sequence poses", "IMU", "PCD viewpoints", "registration", ...
+    bool registered = false;
+    double fitness = 0, rmse = 0;  // of the registration, when it ran (share, m)
+  } transform;
 };
 
 struct Cluster {
