@@ -5,9 +5,12 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+
+#include <pcl/search/kdtree.h>
 
 #include "dor/core/Stages.hpp"
 
@@ -169,9 +172,38 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
   for (const auto& c : other.clusters) theirs.push_back(centroidOf(*other.cloud, c));
   self.partner.assign(self.clusters.size(), -1);
   self.motion.assign(self.clusters.size(), ClusterMotion{});
+  // Which cluster of the other frame holds the points right where this cluster's points are.
+  Indices clustered;
+  std::vector<int> clusterOf;
+  for (std::size_t j = 0; j < other.clusters.size(); ++j)
+    for (int i : other.clusters[j]) clustered.push_back(i), clusterOf.push_back(static_cast<int>(j));
+  pcl::search::KdTree<Point> tree(false);
+  if (!clustered.empty())
+    tree.setInputCloud(other.cloud, std::make_shared<pcl::Indices>(clustered.begin(), clustered.end()));
+  std::vector<int> position(other.cloud->size(), -1);
+  for (std::size_t n = 0; n < clustered.size(); ++n)
+    position[static_cast<std::size_t>(clustered[n])] = static_cast<int>(n);
+  const float tolerance2 = static_cast<float>(params.match_tolerance * params.match_tolerance);
+  pcl::Indices nearest(1);
+  std::vector<float> distance2(1);
+  auto inPlacePartner = [&](const Indices& members) {
+    std::map<int, int> votes;
+    for (int i : members)
+      if (!clustered.empty() &&
+          tree.nearestKSearch((*self.cloud)[static_cast<std::size_t>(i)], 1, nearest, distance2) > 0 &&
+          distance2[0] <= tolerance2)
+        ++votes[clusterOf[static_cast<std::size_t>(position[static_cast<std::size_t>(nearest[0])])]];
+    int best = -1, bestVotes = 0;
+    for (const auto& [j, n] : votes)
+      if (n > bestVotes) best = j, bestVotes = n;
+    return 2 * bestVotes >= static_cast<int>(members.size()) ? best : -1;
+  };
   for (std::size_t k = 0; k < self.clusters.size(); ++k) {
     if (!trackable(*self.cloud, self.clusters[k])) continue;
-    double best = maxShift;
+    // Mostly still in place: register against what is there (an object sliding along itself,
+    // or the same object clustered differently); otherwise the nearest similar cluster.
+    self.partner[k] = inPlacePartner(self.clusters[k]);
+    double best = self.partner[k] >= 0 ? -1 : maxShift;
     for (std::size_t j = 0; j < other.clusters.size(); ++j) {
       if (!otherTrackable[j]) continue;
       const double ratio =
@@ -184,6 +216,49 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
     if (self.partner[k] < 0) continue;
     self.motion[k] = registerCluster(*self.cloud, self.clusters[k], *other.cloud,
                                      other.clusters[static_cast<std::size_t>(self.partner[k])]);
+  }
+}
+
+// A removed object goes whole: its wheels and underside (ground points standing above the plane
+// inside its footprint) and the stray points beside it (noise) go with it.
+void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, const FrameStages& fs,
+                         FrameLabels& out, const PipelineParams& params) {
+  const float tolerance = static_cast<float>(params.cluster.tolerance);
+  const float minHeight = static_cast<float>(params.decision.object_min_height);
+  const auto noise = static_cast<std::uint8_t>(PointLabel::Noise);
+  for (std::size_t k = first; k < clusters.size(); ++k) {
+    Cluster& c = clusters[k];
+    if (!c.dynamic) continue;
+    const Indices core = c.indices;
+    Indices grown;
+    for (int i : fs.ground.ground) {
+      const Eigen::Vector3f p = (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap();
+      if (p.x() < c.min.x() || p.y() < c.min.y() || p.x() > c.max.x() || p.y() > c.max.y()) continue;
+      float height = INFINITY;
+      for (const auto& plane : fs.ground.planes)
+        height = std::min(height, std::abs(plane.head<3>().dot(p) + plane[3]));
+      if (height >= minHeight) grown.push_back(i);
+    }
+    const Eigen::Vector3f lo = c.min.array() - tolerance, hi = c.max.array() + tolerance;
+    for (int i : fs.finite) {
+      if (out.labels[static_cast<std::size_t>(i)] != noise) continue;
+      const Eigen::Vector3f p = (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap();
+      if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
+      for (int j : core) {
+        if (((*fs.cloud)[static_cast<std::size_t>(j)].getVector3fMap() - p).squaredNorm() <=
+            tolerance * tolerance) {
+          grown.push_back(i);
+          break;
+        }
+      }
+    }
+    for (int i : grown) {
+      out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
+      out.cluster[static_cast<std::size_t>(i)] = c.id;
+      c.indices.push_back(i);
+    }
+    if (!grown.empty())
+      c.reason += "; " + std::to_string(grown.size()) + " ground or stray points taken along";
   }
 }
 
@@ -283,6 +358,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       for (int i : fs.ground.ground)
         out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Ground);
       const int otherFirstId = f == 0 ? static_cast<int>(fs.clusters.size()) : 0;
+      const std::size_t firstCluster = result.clusters.size();
       for (std::size_t k = 0; k < fs.clusters.size(); ++k) {
         const Indices& members = fs.clusters[k];
         Cluster c;
@@ -357,6 +433,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         }
         result.clusters.push_back(std::move(c));
       }
+      if (params.decision.grow_objects) growDynamicClusters(result.clusters, firstCluster, fs, out, params);
     }
   });
   s.stats[5].name = kStages[5];

@@ -6,6 +6,7 @@ add_executable(dor_core_tests
   StagesTest.cpp
   PipelineTest.cpp
   KittiEndToEndTest.cpp
+  SceneAccuracyTest.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/EgoMotionTest.cpp)
   target_sources(dor_core_tests PRIVATE EgoMotionTest.cpp)

@@ -67,6 +67,10 @@ struct DecisionParams {
   bool motion_cue = true;
   double moving_speed = 3.0;        // m/s, registered speed from which a cluster moves, [0, 100]
   double min_motion_inliers = 0.6;  // share of points aligned by the registration, [0, 1]
+  // A removed cluster takes along the ground points inside its footprint that stand this high
+  // above the plane (wheels, underside) and the noise points within the cluster tolerance.
+  bool grow_objects = true;
+  double object_min_height = 0.08;  // m, [0, 2]
 };
 
 struct PipelineParams {

@@ -1,0 +1,148 @@
+// The pipeline with default parameters, scored against ground truth on generated street
+// scenes and on the real KITTI pair.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+
+#include "dor/core/Evaluation.hpp"
+#include "dor/core/Inputs.hpp"
+#include "dor/core/Kitti.hpp"
+#include "dor/core/Pipeline.hpp"
+#include "dor/core/PointCloudIO.hpp"
+#include "dor/sim/Sequence.hpp"
+
+using namespace dor;
+
+namespace {
+
+const std::string kSequence = std::string(DOR_SHARED_DATA) + "/kitti-odometry/sequences/00";
+
+struct Scored {
+  sim::GeneratedSequence sequence;
+  FramePair pair;
+  PipelineResult result;
+  Evaluation eval;
+};
+
+Scored runScene(sim::SceneConfig::Motion motion, double gap, const PipelineParams& params = {}) {
+  sim::SceneConfig config;
+  config.motion = motion;
+  config.gap = gap;
+  Scored s;
+  s.sequence = sim::generateSequence(config);
+  s.pair.a = s.sequence.frames[0].frame;
+  s.pair.b = s.sequence.frames[1].frame;
+  s.pair.b_to_a = s.sequence.transformBToA(0, 1);
+  s.result = runPipeline(s.pair, params);
+  s.eval = evaluate(s.result.a.labels, s.sequence.frames[0].labels, s.pair.a.cloud.get());
+  return s;
+}
+
+// Share of an instance's points in A that the result keeps.
+double keptShare(const Scored& s, std::uint32_t instance) {
+  int total = 0, kept = 0;
+  const auto& truth = s.sequence.frames[0].labels;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if ((truth[i] >> 16) != instance) continue;
+    ++total;
+    kept += s.result.a.labels[i] != static_cast<std::uint8_t>(PointLabel::Dynamic);
+  }
+  return total ? static_cast<double>(kept) / total : 1.0;
+}
+
+const sim::ObjectInfo& objectNamed(const sim::GeneratedSequence& seq, const std::string& name) {
+  for (const auto& o : seq.objects)
+    if (o.name == name) return o;
+  throw std::runtime_error("no object " + name);
+}
+
+}  // namespace
+
+class GeneratedScenes : public ::testing::TestWithParam<std::tuple<sim::SceneConfig::Motion, double>> {};
+
+TEST_P(GeneratedScenes, DefaultsKeepTheStaticSceneAndRemoveMovers) {
+  const auto [motion, gap] = GetParam();
+  const Scored s = runScene(motion, gap);
+  std::cout << "SA " << s.eval.sa << " DA " << s.eval.da << " IoU " << s.eval.iou << "\n";
+  EXPECT_GE(s.eval.sa, 99.5);
+  EXPECT_GE(s.eval.da, 90.0);
+  // The parked car that the truck hides in B stays.
+  EXPECT_GE(keptShare(s, objectNamed(s.sequence, "parked-car-occluded").instance), 0.95);
+}
+
+INSTANTIATE_TEST_SUITE_P(StraightAndCurve, GeneratedScenes,
+                         ::testing::Combine(::testing::Values(sim::SceneConfig::Motion::Straight,
+                                                              sim::SceneConfig::Motion::Curve),
+                                            ::testing::Values(0.1, 0.3)));
+
+TEST(GeneratedScenes, VisibilityAndTrackingBeatThePaperFaithfulSetting) {
+  PipelineParams paper;
+  paper.change.visibility = false;
+  paper.decision.motion_cue = false;
+  paper.decision.grow_objects = false;
+  const Scored faithful = runScene(sim::SceneConfig::Motion::Straight, 0.1, paper);
+  const Scored ours = runScene(sim::SceneConfig::Motion::Straight, 0.1);
+  EXPECT_GT(ours.eval.da, faithful.eval.da + 30);
+  EXPECT_GE(ours.eval.sa, faithful.eval.sa - 0.1);
+}
+
+TEST(GeneratedScenes, ClustersCarryEvidenceAndSpeed) {
+  const Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1);
+  int fast = 0, stationary = 0;
+  for (const auto& c : s.result.clusters) {
+    EXPECT_EQ(c.judged + c.occluded + c.unobserved <= static_cast<int>(c.indices.size()), true);
+    fast += c.dynamic && c.motion == MotionClass::FastMoving;
+    stationary += !c.dynamic && c.motion == MotionClass::Stationary;
+  }
+  EXPECT_GE(fast, 1);         // the 15 m/s cars
+  EXPECT_GE(stationary, 20);  // parked cars, poles, trees
+}
+
+TEST(KittiAccuracy, Pair01WithPosesKeepsEveryParkedCar) {
+  if (!std::filesystem::exists(kSequence)) GTEST_SKIP() << "no KITTI data at " << kSequence;
+  InputSpec spec;
+  spec.kitti = kSequence;
+  const auto pair = loadFramePair(spec);
+  const auto result = runPipeline(pair, PipelineParams{});
+  const auto truth = readSemanticKittiLabels(kSequence + "/labels/000000.label");
+  const auto e = evaluate(result.a.labels, truth, pair.a.cloud.get());
+  EXPECT_GE(e.sa, 99.7);
+  EXPECT_GE(e.da, 95.0);
+  EXPECT_GE(e.iou, 60.0);
+  std::map<std::uint32_t, std::pair<int, int>> cars;  // instance -> (points, kept)
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if ((truth[i] & 0xFFFF) != 10) continue;
+    auto& [points, kept] = cars[truth[i] >> 16];
+    ++points;
+    kept += result.a.labels[i] != static_cast<std::uint8_t>(PointLabel::Dynamic);
+  }
+  EXPECT_GE(cars.size(), 10u);
+  for (const auto& [instance, counts] : cars)
+    EXPECT_GE(counts.second, 0.95 * counts.first) << "parked car instance " << instance;
+}
+
+TEST(KittiAccuracy, Pair01ByRegistrationAndPair02) {
+  if (!std::filesystem::exists(kSequence)) GTEST_SKIP() << "no KITTI data at " << kSequence;
+  const auto truth = readSemanticKittiLabels(kSequence + "/labels/000000.label");
+  const auto sequence = openKittiSequence(kSequence);
+  // No pose given: B is registered to A.
+  InputSpec files;
+  files.a = sequence.scanPath(0);
+  files.b = sequence.scanPath(1);
+  const auto registered = loadFramePair(files);
+  EXPECT_TRUE(registered.transform.registered);
+  const auto r = runPipeline(registered, PipelineParams{});
+  const auto e = evaluate(r.a.labels, truth, registered.a.cloud.get());
+  EXPECT_GE(e.sa, 99.5);
+  EXPECT_GE(e.da, 90.0);
+  // Twice the gap, ground-truth poses.
+  InputSpec wide;
+  wide.kitti = kSequence;
+  wide.index_b = 2;
+  const auto pair02 = loadFramePair(wide);
+  const auto r02 = runPipeline(pair02, PipelineParams{});
+  const auto e02 = evaluate(r02.a.labels, truth, pair02.a.cloud.get());
+  EXPECT_GE(e02.sa, 99.5);
+  EXPECT_GE(e02.da, 90.0);
+}
