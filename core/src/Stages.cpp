@@ -148,6 +148,11 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
                               const Indices& to, float inlierDistance, double minGain) {
   ClusterMotion best;
   if (from.empty() || to.empty()) return best;
+  // An evenly strided sample is enough to register a rigid object and bounds the cost.
+  constexpr std::size_t kSample = 150;
+  Indices sample;
+  const std::size_t stride = std::max<std::size_t>(1, from.size() / kSample);
+  for (std::size_t k = 0; k < from.size(); k += stride) sample.push_back(from[k]);
   pcl::search::KdTree<Point> tree(false);
   tree.setInputCloud(toCloud.makeShared(), std::make_shared<pcl::Indices>(to.begin(), to.end()));
   auto centroid = [](const Cloud& c, const Indices& idx) {
@@ -162,7 +167,7 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
       const float gate = iteration < 5 ? 1.0f : 0.4f;
       Eigen::Vector3f shift = Eigen::Vector3f::Zero();
       int used = 0;
-      for (int i : from) {
+      for (int i : sample) {
         Point p = fromCloud[static_cast<std::size_t>(i)];
         p.getVector3fMap() += t;
         if (tree.nearestKSearch(p, 1, nearest, d2) < 1 || d2[0] > gate * gate) continue;
@@ -181,14 +186,14 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
     m.translation = t;
     double sum = 0;
     int inliers = 0;
-    for (int i : from) {
+    for (int i : sample) {
       Point p = fromCloud[static_cast<std::size_t>(i)];
       p.getVector3fMap() += t;
       if (tree.nearestKSearch(p, 1, nearest, d2) < 1 || d2[0] > inlierDistance * inlierDistance) continue;
       sum += d2[0];
       ++inliers;
     }
-    m.inlier_share = static_cast<double>(inliers) / static_cast<double>(from.size());
+    m.inlier_share = static_cast<double>(inliers) / static_cast<double>(sample.size());
     m.rmse = inliers ? std::sqrt(sum / inliers) : 0;
     return m;
   };
