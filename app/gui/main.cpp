@@ -1,0 +1,71 @@
+#include <QVTKOpenGLNativeWidget.h>
+#include <QApplication>
+#include <QSurfaceFormat>
+#include <cstdlib>
+#include <iostream>
+
+#include "Headless.hpp"
+#include "InputOptions.hpp"
+#include "dor/ui/MainWindow.hpp"
+#include "dor/ui/SettingsKeys.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "dor-gui: inspect dynamic-object removal on a pair of LiDAR frames. Without input options it opens the "
+      "built-in demo scene.",
+      "dor-gui"};
+  InputOptions inputs;
+  inputs.addTo(app);
+  HeadlessOptions headless;
+  headless.inputs = &inputs;
+  bool headlessMode = false;
+  app.add_flag("--headless", headlessMode,
+               "no window: render the four views and the grid to PNG and write what `dor run` writes");
+  app.add_option("--out", headless.out, "output folder (--headless)");
+  app.add_option("--size", headless.size, "image size WxH (--headless)")->capture_default_str();
+  app.add_option("--camera", headless.camera, "home, top, side or front (--headless)")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  headless.hasInputs = !inputs.spec.a.empty() || !inputs.spec.b.empty() || !inputs.spec.kitti.empty() ||
+                       !inputs.pair.empty() || !inputs.spec.pose_b_to_a.empty() ||
+                       !inputs.sensorOrigin.empty();
+  if (headlessMode) return runHeadless(headless);
+  if (!headless.out.empty()) {
+    std::cerr << "dor-gui: error: --out is for --headless\n";
+    return 2;
+  }
+
+  dor::InputSpec spec;
+  dor::PipelineParams params;
+  try {
+    params = inputs.params();
+    if (headless.hasInputs) spec = inputs.resolve();
+  } catch (const std::exception& e) {
+    std::cerr << "dor-gui: error: " << e.what() << "\n";
+    return 2;
+  }
+  const char* display = std::getenv("DISPLAY");
+  const char* platform = std::getenv("QT_QPA_PLATFORM");
+  if ((!display || !*display) && (!platform || !*platform)) {
+    std::cerr << "dor-gui: error: no X display (DISPLAY is not set). The window needs one: run under "
+                 "xvfb-run -a -s \"-screen 0 1920x1080x24\", or use --headless --out DIR for images.\n";
+    return 1;
+  }
+
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication application(argc, argv);
+  QApplication::setOrganizationName(dor::ui::settings::kOrganisation);
+  QApplication::setApplicationName(dor::ui::settings::kApplication);
+  dor::ui::MainWindow window;
+  window.show();
+  window.setParams(params);
+  if (headless.hasInputs)
+    window.openInputs(spec);
+  else
+    window.openDemo();
+  return application.exec();
+}

@@ -1,0 +1,11 @@
+# dor_gui_bench: latency of live tuning, from a parameter change to updated viewports.
+find_package(Qt5 REQUIRED COMPONENTS Widgets)
+find_package(VTK REQUIRED COMPONENTS ${DOR_UI_VTK_COMPONENTS})
+if(NOT DEFINED DOR_SHARED_DATA)
+  set(DOR_SHARED_DATA ${CMAKE_SOURCE_DIR}/../shared/data)
+endif()
+add_executable(dor_gui_bench GuiBench.cpp)
+target_compile_options(dor_gui_bench PRIVATE ${DOR_WARNINGS})
+target_compile_definitions(dor_gui_bench PRIVATE DOR_SHARED_DATA="${DOR_SHARED_DATA}")
+target_link_libraries(dor_gui_bench PRIVATE dor_ui dor_core)
+vtk_module_autoinit(TARGETS dor_gui_bench MODULES ${VTK_LIBRARIES})

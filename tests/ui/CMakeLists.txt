@@ -1,0 +1,46 @@
+# dor_ui tests. Everything here carries the label "gui" (ctest -L gui / -LE gui).
+#   dor_ui_tests     widgets and logic without OpenGL (Qt offscreen platform), CLI error paths
+#   dor_ui_gl_tests  rendering: the window and --headless; skipped without a DISPLAY, so run
+#                    them under xvfb-run -a -s "-screen 0 1920x1080x24" ctest
+include(GoogleTest)
+find_package(Qt5 REQUIRED COMPONENTS Widgets Test)
+find_package(VTK REQUIRED COMPONENTS ${DOR_UI_VTK_COMPONENTS})
+if(NOT DEFINED DOR_SHARED_DATA)
+  set(DOR_SHARED_DATA ${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/data)
+endif()
+
+add_executable(dor_ui_tests
+  TestMain.cpp
+  ParamTableTest.cpp
+  RecentFilesTest.cpp
+  ColourMapsTest.cpp
+  WidgetsTest.cpp
+  ViewSceneTest.cpp
+  LiveRunnerTest.cpp
+  CommandLineTest.cpp
+)
+add_executable(dor_ui_gl_tests
+  TestMain.cpp
+  HeadlessTest.cpp
+  MainWindowTest.cpp
+)
+foreach(t dor_ui_tests dor_ui_gl_tests)
+  target_compile_options(${t} PRIVATE ${DOR_WARNINGS})
+  target_compile_definitions(${t} PRIVATE
+    DOR_SHARED_DATA="${DOR_SHARED_DATA}"
+    DOR_GUI_EXE="$<TARGET_FILE:dor-gui>")
+  target_link_libraries(${t} PRIVATE dor_ui dor_core Qt5::Test GTest::gtest nlohmann_json::nlohmann_json)
+  if(TARGET dor_sim)
+    target_link_libraries(${t} PRIVATE dor_sim)
+    target_compile_definitions(${t} PRIVATE DOR_HAVE_SIM)
+  endif()
+  vtk_module_autoinit(TARGETS ${t} MODULES ${VTK_LIBRARIES})
+  add_dependencies(${t} dor-gui)
+endforeach()
+target_compile_definitions(dor_ui_tests PRIVATE DOR_TEST_PLATFORM="offscreen")
+
+# Listing the tests starts no QApplication (see TestMain.cpp), so discovery needs no display.
+gtest_discover_tests(dor_ui_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+gtest_discover_tests(dor_ui_gl_tests DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS gui TIMEOUT 600 RUN_SERIAL TRUE)

@@ -1,0 +1,52 @@
+# dor_ui: Qt widgets and VTK scene building for dor-gui. No algorithm code: everything it shows
+# comes from dor_core.
+find_package(Qt5 5.12 REQUIRED COMPONENTS Widgets Concurrent Test)
+# The VTK modules dor_ui uses; app/gui, tests/ui and bench/gui find the same list.
+set(DOR_UI_VTK_COMPONENTS
+  CommonCore CommonDataModel
+  GUISupportQt
+  RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingContextOpenGL2 RenderingFreeType
+  InteractionStyle
+  IOImage
+  CACHE INTERNAL "VTK modules of dor_ui")
+find_package(VTK REQUIRED COMPONENTS ${DOR_UI_VTK_COMPONENTS})
+find_package(X11 REQUIRED)
+
+add_library(dor_ui STATIC
+  src/ColourMaps.cpp
+  src/ParamTable.cpp
+  src/RecentFiles.cpp
+  src/QtProgress.cpp
+  src/LiveRunner.cpp
+  src/ViewScene.cpp
+  src/Camera.cpp
+  src/OffscreenRenderer.cpp
+  src/ImageStats.cpp
+  src/PrivateDisplay.cpp
+  src/Viewport.cpp
+  src/ParamPanel.cpp
+  src/ClusterPanel.cpp
+  src/HelpOverlay.cpp
+  src/MainWindow.cpp
+  src/DemoScene.cpp
+  include/dor/ui/QtProgress.hpp
+  include/dor/ui/LiveRunner.hpp
+  include/dor/ui/Viewport.hpp
+  include/dor/ui/ParamPanel.hpp
+  include/dor/ui/ClusterPanel.hpp
+  include/dor/ui/HelpOverlay.hpp
+  include/dor/ui/MainWindow.hpp
+)
+set_target_properties(dor_ui PROPERTIES AUTOMOC ON)
+target_include_directories(dor_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_options(dor_ui PRIVATE ${DOR_WARNINGS})
+target_link_libraries(dor_ui
+  PUBLIC dor_core Qt5::Widgets Qt5::Concurrent ${VTK_LIBRARIES}
+  PRIVATE nlohmann_json::nlohmann_json X11::X11)
+if(TARGET dor_sim)
+  target_link_libraries(dor_ui PRIVATE dor_sim)
+  target_compile_definitions(dor_ui PRIVATE DOR_HAVE_SIM)
+endif()
+# VTK's factory overrides (OpenGL2 render windows, FreeType text, interactor styles) must be
+# registered in every target that creates VTK objects.
+vtk_module_autoinit(TARGETS dor_ui MODULES ${VTK_LIBRARIES})

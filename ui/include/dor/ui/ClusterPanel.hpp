@@ -1,0 +1,56 @@
+#pragma once
+
+#include <QStringList>
+#include <QWidget>
+#include <nlohmann/json_fwd.hpp>
+#include <set>
+
+class QCheckBox;
+class QLabel;
+class QPushButton;
+class QSortFilterProxyModel;
+class QTableView;
+
+namespace dor::ui {
+
+class ClusterModel;
+
+// The clusters of both frames in a sortable table. Its columns come from the clusters of
+// report.json (dor::makeReport), so per-cluster fields the core gains appear as new columns.
+class ClusterPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ClusterPanel(QWidget* parent = nullptr);
+  ~ClusterPanel() override;
+
+  // `clusters`: the "clusters" array of dor::makeReport; `overridden`: ids decided by hand;
+  // `selected`: the cluster to show selected (-1: none). Emits nothing.
+  void setClusters(const nlohmann::json& clusters, const std::set<int>& overridden, int selected);
+  // -1 clears the selection. Emits clusterSelected unless `notify` is off.
+  void selectCluster(int id, bool notify = true);
+  int selectedCluster() const;
+  int rowCount() const;
+  QTableView* table() const { return table_; }
+  void setPointInfo(const QString& text);
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
+ signals:
+  void clusterSelected(int id);  // -1: none
+  void flipRequested(int id);
+
+ private:
+  ClusterModel* model_;
+  QSortFilterProxyModel* proxy_;
+  QTableView* table_;
+  QCheckBox* removedOnly_;
+  QPushButton* flip_;
+  QLabel* summary_;
+  QLabel* pointInfo_;
+  QStringList columns_;
+  int selected_ = -1;
+  bool silent_ = false;
+};
+
+}  // namespace dor::ui

@@ -1,0 +1,56 @@
+#pragma once
+
+#include <QString>
+#include <QWidget>
+#include <map>
+
+#include "dor/core/Params.hpp"
+#include "dor/ui/ParamTable.hpp"
+
+class QAbstractButton;
+class QCheckBox;
+class QDoubleSpinBox;
+class QSlider;
+
+namespace dor::ui {
+
+// A slider and a spin box (a check box for switches) per pipeline parameter, in one group per
+// stage. Built from dor::paramInfos() through the UI table, so parameters the core gains show
+// up without changes here.
+class ParamPanel : public QWidget {
+  Q_OBJECT
+ public:
+  static constexpr int kSliderTicks = 1000;
+  explicit ParamPanel(QWidget* parent = nullptr);
+
+  // Shows these values without emitting paramChanged.
+  void setParams(const dor::PipelineParams& params);
+  const dor::PipelineParams& params() const { return params_; }
+  // As if the user had typed the value: updates the controls and emits paramChanged.
+  void setValue(const QString& key, double value);
+  double value(const QString& key) const;
+
+  QSlider* slider(const QString& key) const;
+  QDoubleSpinBox* spinBox(const QString& key) const;
+  QCheckBox* checkBox(const QString& key) const;
+  // Marks the parameters a validation message names.
+  void showProblems(const std::vector<std::string>& problems);
+
+ signals:
+  void paramChanged(const QString& key, double value);
+
+ private:
+  struct Row {
+    ParamUi ui;
+    QSlider* slider = nullptr;
+    QDoubleSpinBox* spin = nullptr;
+    QCheckBox* check = nullptr;
+  };
+  void show(Row& row, double value);
+  void changed(Row& row, double value);
+
+  std::map<QString, Row> rows_;
+  dor::PipelineParams params_;
+};
+
+}  // namespace dor::ui

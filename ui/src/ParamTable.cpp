@@ -1,0 +1,124 @@
+#include "dor/ui/ParamTable.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace dor::ui {
+namespace {
+
+struct Entry {
+  const char* label;
+  double min, max, step;
+  int decimals;
+  bool logScale;
+  const char* tooltip;
+};
+
+const std::map<std::string, Entry>& table() {
+  static const std::map<std::string, Entry> entries = {
+      {"outliers.enabled", {"enabled", 0, 1, 1, 0, false, "Statistical outlier removal on or off"}},
+      {"outliers.k", {"k (neighbours)", 1, 64, 1, 0, false, "Neighbours for the mean distance"}},
+      {"outliers.stddev_mul",
+       {"stddev multiplier", 0.5, 10, 0.1, 1, false, "Points beyond mean + mul * stddev are noise"}},
+      {"ground.enabled", {"enabled", 0, 1, 1, 0, false, "RANSAC ground removal on or off"}},
+      {"ground.distance_threshold",
+       {"distance threshold", 0.02, 1.0, 0.01, 2, false, "Inlier distance to the ground plane"}},
+      {"ground.max_iterations", {"iterations", 10, 5000, 10, 0, true, "RANSAC iterations per plane"}},
+      {"ground.max_planes", {"planes", 0, 6, 1, 0, false, "Planes removed one after another"}},
+      {"ground.min_plane_points",
+       {"min plane points", 50, 100000, 50, 0, true, "A smaller plane is not removed"}},
+      {"ground.horizontal_only",
+       {"horizontal only", 0, 1, 1, 0, false, "Only remove planes near-perpendicular to up (keeps walls)"}},
+      {"ground.max_tilt_deg",
+       {"max tilt", 0, 45, 0.5, 1, false, "Allowed angle between plane normal and up"}},
+      {"ground.cell_size",
+       {"cell size", 0, 100, 1, 0, false, "Fit planes per cell of this size (0: whole cloud)"}},
+      {"cluster.tolerance", {"tolerance", 0.05, 2.0, 0.01, 2, false, "Neighbour distance within a cluster"}},
+      {"cluster.min_size", {"min size", 1, 5000, 1, 0, true, "Smaller clusters are noise"}},
+      {"cluster.max_size",
+       {"max size", 100, 1000000, 100, 0, true, "Larger clusters are split off as noise"}},
+      {"change.octree_resolution",
+       {"octree resolution", 0.05, 2.0, 0.01, 2, false, "Leaf size of the change-detection octree"}},
+      {"change.neighbour_voxels",
+       {"neighbour voxels", 0, 1, 1, 0, false, "A leaf counts as occupied when a neighbour leaf is"}},
+      {"change.max_range", {"max range", 0, 200, 1, 0, false, "Points beyond are not judged (0: no limit)"}},
+      {"decision.displaced_share",
+       {"displaced-share threshold", 0, 1, 0.01, 2, false,
+        "Share of a cluster's points in leaves the other frame left empty at which it is removed"}},
+      {"decision.min_cluster_points",
+       {"min cluster points", 1, 2000, 1, 0, true, "Smaller clusters are never removed"}},
+      {"keep_noise", {"keep noise", 0, 1, 1, 0, false, "Noise points stay in the static scene"}},
+  };
+  return entries;
+}
+
+}  // namespace
+
+ParamUi paramUi(const ParamInfo& info) {
+  ParamUi p;
+  p.key = info.key;
+  const auto dot = info.key.find('.');
+  p.group = dot == std::string::npos ? "" : info.key.substr(0, dot);
+  p.label = dot == std::string::npos ? info.key : info.key.substr(dot + 1);
+  p.type = info.type;
+  p.unit = info.unit;
+  p.validMin = info.min;
+  p.validMax = info.max;
+  const auto it = table().find(info.key);
+  if (it != table().end()) {
+    const Entry& e = it->second;
+    p.label = e.label;
+    p.min = std::max(e.min, info.min);
+    p.max = std::min(e.max, info.max);
+    p.step = e.step;
+    p.decimals = e.decimals;
+    p.logScale = e.logScale;
+    p.tooltip = e.tooltip;
+  } else {
+    p.min = info.min;
+    p.max = info.max;
+    const bool integer = info.type != ParamInfo::Type::Double;
+    p.decimals = integer ? 0 : 3;
+    p.step = integer ? 1 : std::max((info.max - info.min) / 1000.0, 0.001);
+    p.logScale = info.min > 0 && info.max / info.min > 1000;
+  }
+  if (p.max <= p.min) p.max = p.min + 1;
+  if (p.logScale && p.min <= 0) p.logScale = false;
+  if (p.tooltip.empty()) p.tooltip = info.key;
+  p.tooltip += " [" + info.key + "]";
+  return p;
+}
+
+std::vector<ParamUi> paramUiList() {
+  std::vector<ParamUi> list;
+  for (const auto& info : paramInfos()) list.push_back(paramUi(info));
+  return list;
+}
+
+std::string groupTitle(const std::string& group) {
+  static const std::map<std::string, std::string> titles = {
+      {"outliers", "kNN outlier removal"}, {"ground", "RANSAC ground"}, {"cluster", "Clustering"},
+      {"change", "Octree change"},         {"decision", "Decision"},    {"", "Output"}};
+  const auto it = titles.find(group);
+  return it == titles.end() ? group : it->second;
+}
+
+int sliderPosition(const ParamUi& p, double value, int ticks) {
+  double t;
+  if (p.logScale)
+    t = std::log(std::max(value, p.min) / p.min) / std::log(p.max / p.min);
+  else
+    t = (value - p.min) / (p.max - p.min);
+  return static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * ticks));
+}
+
+double sliderValue(const ParamUi& p, int position, int ticks) {
+  const double t = std::clamp(static_cast<double>(position) / ticks, 0.0, 1.0);
+  double v = p.logScale ? p.min * std::pow(p.max / p.min, t) : p.min + t * (p.max - p.min);
+  if (p.step > 0) v = p.min + std::round((v - p.min) / p.step) * p.step;
+  if (p.type != ParamInfo::Type::Double) v = std::round(v);
+  return std::clamp(v, p.min, p.max);
+}
+
+}  // namespace dor::ui

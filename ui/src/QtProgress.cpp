@@ -1,0 +1,1 @@
+#include "dor/ui/QtProgress.hpp"
