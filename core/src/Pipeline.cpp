@@ -80,9 +80,10 @@ struct FrameStages {
   OutlierResult outliers;
   GroundResult ground;
   std::vector<Indices> clusters;
-  std::vector<Evidence> evidence;     // per point of `ground.rest`, by position
-  std::vector<int> partner;           // per cluster: the other frame's cluster it matches, or -1
-  std::vector<ClusterMotion> motion;  // per cluster: its translation onto that partner
+  std::vector<Evidence> evidence;      // per point of `ground.rest`, by position
+  std::vector<int> partner;            // per cluster: the other frame's cluster it matches, or -1
+  std::vector<ClusterMotion> motion;   // per cluster: its translation onto that partner
+  std::vector<char> motionObservable;  // per cluster: thick enough for that translation to count
 };
 
 struct IncrementalPipeline::State {
@@ -145,15 +146,15 @@ Eigen::Vector3f centroidOf(const Cloud& cloud, const Indices& members) {
 // Pairs each cluster with the nearest similar-sized cluster of the other frame and registers
 // it there, giving its translation between the frames.
 void trackClusters(FrameStages& self, const FrameStages& other, double maxShift, const ChangeParams& params) {
-  auto trackable = [&](const Cloud& cloud, const Indices& members) {
-    if (static_cast<int>(members.size()) < params.min_track_points) return false;
+  // Spread across the main horizontal axis, or -1 when the cluster is not tracked at all.
+  auto thickness = [&](const Cloud& cloud, const Indices& members) -> float {
+    if (static_cast<int>(members.size()) < params.min_track_points) return -1;
     Eigen::Vector2f lo = Eigen::Vector2f::Constant(INFINITY), hi = -lo, mean = Eigen::Vector2f::Zero();
     for (int i : members) {
       const Eigen::Vector2f p = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>();
       lo = lo.cwiseMin(p), hi = hi.cwiseMax(p), mean += p;
     }
-    if ((hi - lo).maxCoeff() > params.max_track_extent) return false;
-    // A flat cluster (one face of a wall or a car) slides along itself: its motion is unobservable.
+    if ((hi - lo).maxCoeff() > params.max_track_extent) return -1;
     mean /= static_cast<float>(members.size());
     Eigen::Matrix2f covariance = Eigen::Matrix2f::Zero();
     for (int i : members) {
@@ -161,17 +162,17 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
       covariance += d * d.transpose();
     }
     covariance /= static_cast<float>(members.size());
-    const float minorSpread =
-        std::sqrt(std::max(0.f, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f>(covariance).eigenvalues()(0)));
-    return minorSpread >= params.min_track_thickness;
+    return std::sqrt(
+        std::max(0.f, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f>(covariance).eigenvalues()(0)));
   };
   std::vector<char> otherTrackable;
-  for (const auto& c : other.clusters) otherTrackable.push_back(trackable(*other.cloud, c));
+  for (const auto& c : other.clusters) otherTrackable.push_back(thickness(*other.cloud, c) >= 0);
   std::vector<Eigen::Vector3f> mine, theirs;
   for (const auto& c : self.clusters) mine.push_back(centroidOf(*self.cloud, c));
   for (const auto& c : other.clusters) theirs.push_back(centroidOf(*other.cloud, c));
   self.partner.assign(self.clusters.size(), -1);
   self.motion.assign(self.clusters.size(), ClusterMotion{});
+  self.motionObservable.assign(self.clusters.size(), 0);
   // Which cluster of the other frame holds the points right where this cluster's points are.
   Indices clustered;
   std::vector<int> clusterOf;
@@ -199,7 +200,11 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
     return 2 * bestVotes >= static_cast<int>(members.size()) ? best : -1;
   };
   for (std::size_t k = 0; k < self.clusters.size(); ++k) {
-    if (!trackable(*self.cloud, self.clusters[k])) continue;
+    const float spread = thickness(*self.cloud, self.clusters[k]);
+    if (spread < 0) continue;
+    // A flat cluster (one face of a wall or a car) slides along itself: its motion is estimated
+    // but is no evidence of moving.
+    self.motionObservable[k] = spread >= params.min_track_thickness;
     // Mostly still in place: register against what is there (an object sliding along itself,
     // or the same object clustered differently); otherwise the nearest similar cluster.
     self.partner[k] = inPlacePartner(self.clusters[k]);
@@ -406,7 +411,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
                      : c.speed < d.fast_speed     ? MotionClass::SlowMoving
                                                   : MotionClass::FastMoving;
         }
-        const bool trackedMoving = d.motion_cue && c.match >= 0 &&
+        const bool trackedMoving = d.motion_cue && c.match >= 0 && fs.motionObservable[k] &&
                                    motion.inlier_share >= d.min_motion_inliers && c.speed >= d.moving_speed;
         if (static_cast<int>(members.size()) < d.min_cluster_points) {
           c.reason = "too small to judge";
