@@ -45,6 +45,14 @@ Image toImage(const QImage& q) {
   return image;
 }
 
+// With DOR_UI_TEST_SNAPSHOTS=DIR the tests save what the window looks like, for a person.
+void snapshot(QWidget* window, const char* name) {
+  const QString dir = qEnvironmentVariable("DOR_UI_TEST_SNAPSHOTS");
+  if (dir.isEmpty()) return;
+  QCoreApplication::processEvents();
+  window->grab().save(dir + "/" + name + ".png");
+}
+
 std::size_t removedPoints(const dor::PipelineResult& r) {
   return r.count(r.a, dor::PointLabel::Dynamic);
 }
@@ -102,7 +110,9 @@ TEST_F(Window, ASliderMoveReRunsTheDecisionAndRepaintsTheRemovedView) {
   EXPECT_GT(redBefore, 0);
 
   // Threshold 0: every judged cluster goes.
+  snapshot(window_, "demo");
   ASSERT_TRUE(rerun([&] { slider->setValue(0); }));
+  snapshot(window_, "threshold-0");
   EXPECT_NE(window_->result(), before);
   EXPECT_DOUBLE_EQ(window_->params().decision.displaced_share, 0.0);
   EXPECT_EQ(window_->lastRecomputed(), (std::vector<std::string>{"decision"}));
@@ -282,6 +292,7 @@ TEST_F(Window, SelectingAClusterHighlightsAndCentresIt) {
     const long long yellow = countPixels(toImage(window_->viewport(kind)->grabImage())).highlight;
     EXPECT_GT(yellow, yellowBefore) << viewTitle(kind);
   }
+  snapshot(window_, "selected-cluster");
   window_->selectCluster(-1);
   window_->applyCameraPreset(CameraPreset::Home);
 }
@@ -321,6 +332,9 @@ TEST_F(Window, ColourModesAndPointSize) {
   window_->setColourMode(ColourMode::Label);
   // Label mode: the removed points are red in Cloud A too.
   EXPECT_GT(countPixels(toImage(window_->viewport(ViewKind::A)->grabImage())).red, 0);
+  snapshot(window_, "label-mode");
+  window_->setColourMode(ColourMode::Intensity);
+  snapshot(window_, "intensity-mode");
   window_->setColourMode(ColourMode::Height);
   EXPECT_EQ(countPixels(toImage(window_->viewport(ViewKind::A)->grabImage())).red, 0);
   const long long small = countPixels(toImage(window_->viewport(ViewKind::A)->grabImage())).nonBackground;
@@ -330,4 +344,61 @@ TEST_F(Window, ColourModesAndPointSize) {
   window_->setPointSize(2);
   window_->setColourRange(ColourMode::Height, {-1, 1, false});
   window_->setColourRange(ColourMode::Height, {0, 1, true});
+}
+
+#ifdef DOR_HAVE_SIM
+#include "dor/sim/KittiWriter.hpp"
+
+// Last: it replaces the demo pair with a generated sequence.
+TEST_F(Window, ASequenceFolderStepsThroughItsPairs) {
+  QTemporaryDir dir;
+  dor::sim::SceneConfig config;
+  config.frames = 4;
+  config.lidar.points_scale = 0.2;
+  dor::sim::writeKittiSequence(dor::sim::generateSequence(config), dir.path().toStdString());
+  auto source = [] {
+    return QString::fromStdString(window_->pair()->a.source + " | " + window_->pair()->b.source);
+  };
+
+  QSignalSpy loaded(window_, &MainWindow::pairLoaded);
+  ASSERT_TRUE(rerun([&] { emit window_->filesDropped({dir.path()}); }));
+  EXPECT_TRUE(source().contains("000000.bin") && source().contains("000001.bin")) << source().toStdString();
+  ASSERT_TRUE(rerun([&] { window_->nextPair(); }));
+  EXPECT_TRUE(source().contains("000001.bin") && source().contains("000002.bin")) << source().toStdString();
+  ASSERT_TRUE(rerun([&] { window_->setSequenceGap(2); }));
+  EXPECT_TRUE(source().contains("000001.bin") && source().contains("000003.bin")) << source().toStdString();
+  // The end of the sequence: no next pair with this gap.
+  const int before = loaded.count();
+  window_->nextPair();
+  QTest::qWait(200);
+  EXPECT_EQ(loaded.count(), before);
+  ASSERT_TRUE(rerun([&] { window_->previousPair(); }));
+  EXPECT_TRUE(source().contains("000000.bin") && source().contains("000002.bin")) << source().toStdString();
+  // Re-opened from the recent-files list.
+  ASSERT_FALSE(window_->recentFiles().entries().empty());
+  EXPECT_EQ(window_->recentFiles().entries().front(), QStringList{QFileInfo(dir.path()).absoluteFilePath()});
+  window_->setSequenceGap(1);
+  QTest::qWait(100);
+  test::waitUntil([] { return !window_->busy(); });
+}
+#endif
+
+TEST(WindowSettings, PersistBetweenRuns) {
+  if (!test::haveDisplay()) GTEST_SKIP() << "needs an X display: run under xvfb-run";
+  {
+    MainWindow first;
+    first.show();
+    first.setPointSize(4);
+    first.setColourMode(ColourMode::Intensity);
+    first.setCamerasLinked(false);
+    first.close();
+  }
+  MainWindow second;
+  EXPECT_EQ(second.colourMode(), ColourMode::Intensity);
+  EXPECT_DOUBLE_EQ(second.pointSize(), 4);
+  EXPECT_FALSE(second.camerasLinked());
+  second.setCamerasLinked(true);
+  second.setColourMode(ColourMode::Height);
+  second.setPointSize(2);
+  second.close();
 }

@@ -43,8 +43,8 @@ CameraState presetCamera(CameraPreset preset, const Vec3& o) {
   auto at = [&](double x, double y, double z) { return Vec3{o[0] + x, o[1] + y, o[2] + z}; };
   switch (preset) {
     case CameraPreset::Home:
-      s.position = at(-16, 0, 17);
-      s.focal = at(24, 0, -1.5);
+      s.position = at(-14, 0, 19);
+      s.focal = at(26, 0, -3);
       s.up = {1, 0, 1};
       s.viewAngle = 45;
       break;

@@ -170,7 +170,7 @@ void MainWindow::buildDocks() {
   auto* paramDock = new QDockWidget("Parameters", this);
   paramDock->setObjectName("parametersDock");
   paramDock->setWidget(scroll);
-  scroll->setMinimumWidth(params_->sizeHint().width() + 20);
+  scroll->setMinimumWidth(330);
   addDockWidget(Qt::LeftDockWidgetArea, paramDock);
 
   clusters_ = new ClusterPanel(this);
@@ -179,7 +179,7 @@ void MainWindow::buildDocks() {
   auto* clusterDock = new QDockWidget("Clusters", this);
   clusterDock->setObjectName("clustersDock");
   clusterDock->setWidget(clusters_);
-  clusters_->setMinimumWidth(380);
+  clusters_->setMinimumWidth(340);
   addDockWidget(Qt::RightDockWidgetArea, clusterDock);
 }
 
@@ -324,6 +324,7 @@ void MainWindow::buildActions() {
   files->addAction(shotA);
   files->addAction(helpA);
 
+  addToolBarBreak();
   QToolBar* bar = addToolBar("View");
   bar->setObjectName("viewToolBar");
   bar->addWidget(new QLabel("Colour A/B: ", this));
@@ -840,6 +841,10 @@ void MainWindow::setCamerasLinked(bool linked) {
   note(linked ? "cameras linked" : "cameras move separately");
 }
 
+bool MainWindow::camerasLinked() const {
+  return link_->linked();
+}
+
 CameraState MainWindow::cameraState(ViewKind view) const {
   return CameraState::capture(views_[static_cast<std::size_t>(view)]->renderer()->GetActiveCamera());
 }
@@ -1113,7 +1118,7 @@ void MainWindow::saveSettings() {
 
 void MainWindow::restoreSettings() {
   QSettings s(settings::kOrganisation, settings::kApplication);
-  if (!restoreGeometry(s.value(settings::kWindowGeometry).toByteArray())) resize(1600, 1000);
+  if (!restoreGeometry(s.value(settings::kWindowGeometry).toByteArray())) resize(1840, 1000);
   restoreState(s.value(settings::kWindowState).toByteArray());
   recent_.load(s, settings::kRecentFiles);
   rebuildRecentMenu();

@@ -60,7 +60,7 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
     row.spin->setKeyboardTracking(false);
     row.spin->setAccelerated(true);
     row.spin->setToolTip(tip);
-    row.spin->setMinimumWidth(80);
+    row.spin->setMinimumWidth(72);
     h->addWidget(row.slider, 1);
     h->addWidget(row.spin);
     connect(row.slider, &QSlider::valueChanged, this, [this, key](int position) {

@@ -92,6 +92,8 @@ class MainWindow : public QMainWindow {
   void setColourMode(ColourMode mode);
   ColourMode colourMode() const { return style_.mode; }
   void setPointSize(double size);
+  double pointSize() const { return style_.pointSize; }
+  bool camerasLinked() const;
   void applyCameraPreset(CameraPreset preset);
   void setCamerasLinked(bool linked);
   CameraState cameraState(ViewKind view) const;
