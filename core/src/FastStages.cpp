@@ -1,7 +1,5 @@
 #include "dor/core/FastStages.hpp"
 
-#include <nanoflann.hpp>
-
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -10,6 +8,10 @@
 #include <numeric>
 #include <thread>
 #include <unordered_map>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace dor {
 
@@ -21,7 +23,7 @@ bool isFinite(const Point& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
 }
 
-// Squared distance exactly as FLANN and nanoflann compute it (float, x then y then z), so that
+// Squared distance exactly as FLANN computes it for PCL (float, x then y then z), so that
 // comparisons with a radius decide as PCL's do.
 float squaredDistance(const Xyz& a, const Xyz& b) {
   float sum = 0;
@@ -48,17 +50,289 @@ void parallelBlocks(std::size_t n, std::size_t block, const Work& work) {
   for (auto& t : pool) t.join();
 }
 
-struct PointsAdaptor {
-  const std::vector<Xyz>& points;
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][dim]; }
-  template <typename Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
+struct Box {
+  float lo[3], hi[3];
 };
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointsAdaptor>,
-                                                   PointsAdaptor, 3, std::uint32_t>;
+
+// Squared gap between two boxes (in double) and between a box and a point (0 when they touch).
+double gap2(const Box& a, const Box& b) {
+  double sum = 0;
+  for (int d = 0; d < 3; ++d) {
+    const double g =
+        std::max({0.0, static_cast<double>(b.lo[d]) - a.hi[d], static_cast<double>(a.lo[d]) - b.hi[d]});
+    sum += g * g;
+  }
+  return sum;
+}
+float gap2(const Box& a, float x, float y, float z) {
+  const float gx = std::max(std::max(a.lo[0] - x, x - a.hi[0]), 0.f);
+  const float gy = std::max(std::max(a.lo[1] - y, y - a.hi[1]), 0.f);
+  const float gz = std::max(std::max(a.lo[2] - z, z - a.hi[2]), 0.f);
+  return gx * gx + gy * gy + gz * gz;
+}
+
+// Spreads the low 21 bits of v to every third bit.
+std::uint64_t spreadBits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+// A binary tree over points sorted by Morton code, split where the codes' leading bit changes
+// (so each node is a compact region and a contiguous range of the sorted points).
+class MortonTree {
+ public:
+  struct Node {
+    Box box;
+    std::uint32_t begin, end;
+    std::int32_t left = -1, right = -1, parent = -1;
+  };
+
+  MortonTree(const std::vector<Xyz>& points, std::uint32_t leafSize) : leafSize_(leafSize) {
+    const std::size_t n = points.size();
+    Box all{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+    for (const auto& p : points)
+      for (int d = 0; d < 3; ++d)
+        all.lo[d] = std::min(all.lo[d], p[d]), all.hi[d] = std::max(all.hi[d], p[d]);
+    double extent = 1e-30;
+    for (int d = 0; d < 3; ++d) extent = std::max(extent, static_cast<double>(all.hi[d]) - all.lo[d]);
+    const double scale = 2097151.0 / extent;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> keyed(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      std::uint64_t code = 0;
+      for (int d = 0; d < 3; ++d)
+        code |=
+            spreadBits(static_cast<std::uint64_t>((points[i][d] - static_cast<double>(all.lo[d])) * scale))
+            << (2 - d);
+      keyed[i] = {code, static_cast<std::uint32_t>(i)};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    x.resize(n), y.resize(n), z.resize(n), order.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      order[i] = keyed[i].second;
+      x[i] = points[order[i]][0], y[i] = points[order[i]][1], z[i] = points[order[i]][2];
+    }
+    nodes.reserve(4 * n / leafSize + 4);
+    if (n > 0) build(keyed, 0, static_cast<std::uint32_t>(n), -1);
+  }
+
+  std::vector<float> x, y, z;        // points in Morton order
+  std::vector<std::uint32_t> order;  // Morton position -> position in the input
+  std::vector<Node> nodes;           // nodes[0] is the root
+  std::vector<std::int32_t> leaves;  // in Morton order
+
+ private:
+  std::int32_t build(const std::vector<std::pair<std::uint64_t, std::uint32_t>>& keyed, std::uint32_t begin,
+                     std::uint32_t end, std::int32_t parent) {
+    const auto id = static_cast<std::int32_t>(nodes.size());
+    nodes.push_back(Node{{}, begin, end, -1, -1, parent});
+    if (end - begin <= leafSize_) {
+      Box box{{INFINITY, INFINITY, INFINITY}, {-INFINITY, -INFINITY, -INFINITY}};
+      for (std::uint32_t i = begin; i < end; ++i) {
+        const float p[3] = {x[i], y[i], z[i]};
+        for (int d = 0; d < 3; ++d)
+          box.lo[d] = std::min(box.lo[d], p[d]), box.hi[d] = std::max(box.hi[d], p[d]);
+      }
+      nodes[static_cast<std::size_t>(id)].box = box;
+      leaves.push_back(id);
+      return id;
+    }
+    const std::uint64_t first = keyed[begin].first, last = keyed[end - 1].first;
+    std::uint32_t middle = begin + (end - begin) / 2;  // equal codes: halve
+    if (first != last) {
+      const std::uint64_t bit = std::uint64_t{1} << (63 - __builtin_clzll(first ^ last));
+      middle = static_cast<std::uint32_t>(
+          std::partition_point(keyed.begin() + begin, keyed.begin() + end,
+                               [bit](const auto& k) { return (k.first & bit) == 0; }) -
+          keyed.begin());
+    }
+    const std::int32_t left = build(keyed, begin, middle, id), right = build(keyed, middle, end, id);
+    Node& node = nodes[static_cast<std::size_t>(id)];
+    node.left = left, node.right = right;
+    const Box &a = nodes[static_cast<std::size_t>(left)].box, &b = nodes[static_cast<std::size_t>(right)].box;
+    for (int d = 0; d < 3; ++d)
+      node.box.lo[d] = std::min(a.lo[d], b.lo[d]), node.box.hi[d] = std::max(a.hi[d], b.hi[d]);
+    return id;
+  }
+
+  std::uint32_t leafSize_;
+};
+
+// The smallest values offered so far, ascending, in `width` slots (a multiple of 4, at least
+// `found`) after a -inf sentinel at slots[-1]. Offering d makes slot i min(slot i, max(slot i - 1,
+// d)): a sorted insertion without branches, four slots at a time.
+void offer(float* slots, std::size_t width, float d) {
+#if defined(__SSE2__)
+  const __m128 value = _mm_set1_ps(d);
+  for (std::size_t i = width; i > 0; i -= 4) {
+    const __m128 current = _mm_loadu_ps(slots + i - 4), previous = _mm_loadu_ps(slots + i - 5);
+    _mm_storeu_ps(slots + i - 4, _mm_min_ps(current, _mm_max_ps(previous, value)));
+  }
+#else
+  std::size_t s = width - 1;
+  if (!(d < slots[s])) return;
+  while (s > 0 && slots[s - 1] > d) slots[s] = slots[s - 1], --s;
+  slots[s] = d;
+#endif
+}
+
+#if defined(__SSE2__)
+// (a3, b0, b1, b2): b moved up one lane, a's last lane coming in.
+__m128 shiftIn(__m128 a, __m128 b) {
+  return _mm_shuffle_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(0, 0, 3, 3)), b, _MM_SHUFFLE(2, 1, 2, 0));
+}
+
+// offer() for the values d[0..count) with the list in V registers (memory round trips between
+// offers would stall on store forwarding). Values not below the current found-th are skipped
+// unless `all`.
+template <int V>
+void offerAll(float* slots, std::size_t found, const float* d, std::uint32_t count, bool all) {
+  __m128 list[V];
+  for (int i = 0; i < V; ++i) list[i] = _mm_loadu_ps(slots + 4 * i);
+  const std::size_t lastVector = (found - 1) / 4, lastLane = (found - 1) % 4;
+  const auto worst = [&] {
+    alignas(16) float lanes[4];
+    _mm_store_ps(lanes, list[lastVector]);
+    return lanes[lastLane];
+  };
+  float bound = worst();
+  for (std::uint32_t j = 0; j < count; ++j) {
+    if (!all && !(d[j] < bound)) continue;
+    const __m128 value = _mm_set1_ps(d[j]);
+    __m128 previous = shiftIn(_mm_set1_ps(-INFINITY), list[0]);
+    for (int i = 0; i < V; ++i) {
+      const __m128 next = i + 1 < V ? shiftIn(list[i], list[i + 1]) : previous;
+      list[i] = _mm_min_ps(list[i], _mm_max_ps(previous, value));
+      previous = next;
+    }
+    if (!all) bound = worst();
+  }
+  for (int i = 0; i < V; ++i) _mm_storeu_ps(slots + 4 * i, list[i]);
+}
+#endif
+
+// Offers d[0..count) to the list (see offer()).
+void offerAll(float* slots, std::size_t width, std::size_t found, const float* d, std::uint32_t count,
+              bool all) {
+#if defined(__SSE2__)
+  switch (width / 4) {
+    case 1:
+      return offerAll<1>(slots, found, d, count, all);
+    case 2:
+      return offerAll<2>(slots, found, d, count, all);
+    case 3:
+      return offerAll<3>(slots, found, d, count, all);
+    case 4:
+      return offerAll<4>(slots, found, d, count, all);
+    case 5:
+      return offerAll<5>(slots, found, d, count, all);
+    default:
+      break;
+  }
+#endif
+  for (std::uint32_t j = 0; j < count; ++j)
+    if (all || d[j] < slots[found - 1]) offer(slots, width, d[j]);
+}
+
+// PCL's score for every point (Morton position) marked in `need`: the mean of the square roots of
+// the k + 1 smallest squared distances (float, as FLANN computes them) but the first, which is
+// the point itself, summed in ascending order in double. Per leaf: the k + 1 nearest among a few
+// points around it give each query an upper bound; then the points of the leaves within reach of
+// the leaf's box are scanned, skipping those whose box is beyond the query's current bound.
+constexpr std::uint32_t kLeafSize = 48;
+
+std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const std::vector<char>& need) {
+  const std::size_t n = tree.x.size(), found = std::min(n, static_cast<std::size_t>(k) + 1);
+  std::vector<float> score(n, 0.f);
+  if (found < 2) return score;
+  constexpr std::size_t kLeavesPerTask = 16;
+  const std::size_t width = (found + 3) / 4 * 4, stride = width + 4;
+  const float *xs = tree.x.data(), *ys = tree.y.data(), *zs = tree.z.data();
+  // Offers the points [begin, end) to the list b of the query at (qx, qy, qz); distances first,
+  // in a loop the compiler vectorises.
+  const auto scan = [&](float* b, float qx, float qy, float qz, std::uint32_t begin, std::uint32_t end,
+                        bool all) {
+    constexpr std::uint32_t kChunk = 64;
+    float d2[kChunk];
+    for (std::uint32_t from = begin; from < end; from += kChunk) {
+      const std::uint32_t count = std::min(kChunk, end - from);
+      for (std::uint32_t j = 0; j < count; ++j) {
+        const float dx = qx - xs[from + j], dy = qy - ys[from + j], dz = qz - zs[from + j];
+        d2[j] = dx * dx + dy * dy + dz * dz;
+      }
+      offerAll(b, width, found, d2, count, all);
+    }
+  };
+  parallelBlocks(tree.leaves.size(), kLeavesPerTask, [&](std::size_t first, std::size_t last) {
+    std::vector<float> best(kLeafSize * stride);
+    std::vector<std::int32_t> stack;
+    std::vector<std::array<std::uint32_t, 3>> ranges;  // begin, end, node
+    for (std::size_t l = first; l < last; ++l) {
+      const auto& leaf = tree.nodes[static_cast<std::size_t>(tree.leaves[l])];
+      if (std::none_of(need.begin() + leaf.begin, need.begin() + leaf.end, [](char c) { return c != 0; }))
+        continue;
+      // Nearby points in Morton order: the smallest ancestor with enough points, or when that is
+      // large (an isolated leaf) a window of it around the leaf.
+      std::int32_t up = tree.leaves[l];
+      while (tree.nodes[static_cast<std::size_t>(up)].end - tree.nodes[static_cast<std::size_t>(up)].begin <
+             found)
+        up = tree.nodes[static_cast<std::size_t>(up)].parent;
+      std::uint32_t near0 = tree.nodes[static_cast<std::size_t>(up)].begin,
+                    near1 = tree.nodes[static_cast<std::size_t>(up)].end;
+      if (near1 - near0 > 8 * found) {
+        near0 = std::max<std::int64_t>(near0, std::int64_t{leaf.begin} - static_cast<std::int64_t>(found));
+        near1 = std::min<std::uint32_t>(near1, leaf.end + static_cast<std::uint32_t>(found));
+      }
+      const std::size_t m = leaf.end - leaf.begin;
+      for (std::size_t q = 0; q < m; ++q) {
+        std::fill_n(&best[q * stride], 4, -INFINITY);
+        std::fill_n(&best[q * stride + 4], width, INFINITY);
+      }
+      double reach = 0;
+      for (std::size_t q = 0; q < m; ++q) {
+        const std::uint32_t i = leaf.begin + static_cast<std::uint32_t>(q);
+        if (!need[i]) continue;
+        float* b = &best[q * stride + 4];
+        scan(b, xs[i], ys[i], zs[i], near0, near1, true);
+        reach = std::max(reach, static_cast<double>(b[found - 1]));
+      }
+      // Every point that can beat a bound lies within `reach` of the leaf's box. The margins
+      // here and below cover rounding of float distances against double gaps.
+      const double reach2 = reach * (1 + 1e-5) + 1e-30;
+      ranges.clear();
+      stack.assign(1, 0);
+      while (!stack.empty()) {
+        const auto& node = tree.nodes[static_cast<std::size_t>(stack.back())];
+        const auto id = static_cast<std::uint32_t>(stack.back());
+        stack.pop_back();
+        if ((node.begin >= near0 && node.end <= near1) || gap2(node.box, leaf.box) > reach2) continue;
+        if (node.left >= 0) {
+          stack.push_back(node.right), stack.push_back(node.left);
+          continue;
+        }
+        if (node.begin < near0) ranges.push_back({node.begin, std::min(node.end, near0), id});
+        if (node.end > near1) ranges.push_back({std::max(node.begin, near1), node.end, id});
+      }
+      for (std::size_t q = 0; q < m; ++q) {
+        const std::uint32_t i = leaf.begin + static_cast<std::uint32_t>(q);
+        if (!need[i]) continue;
+        float* b = &best[q * stride + 4];
+        const float qx = xs[i], qy = ys[i], qz = zs[i];
+        for (const auto& [begin, end, id] : ranges)
+          if (gap2(tree.nodes[id].box, qx, qy, qz) <= b[found - 1] * (1 + 1e-5f) + 1e-30f)
+            scan(b, qx, qy, qz, begin, end, false);
+        double sum = 0.0;
+        for (std::size_t j = 1; j < found; ++j) sum += std::sqrt(static_cast<double>(b[j]));
+        score[i] = static_cast<float>(sum / k);
+      }
+    }
+  });
+  return score;
+}
 
 class DisjointSets {
  public:
@@ -92,36 +366,34 @@ OutlierResult removeOutliersFast(const Cloud& cloud, const Indices& indices, con
     result.inliers = indices;
     return result;
   }
+  // PCL searches all finite points of the cloud, not only `indices`.
   std::vector<Xyz> points;
+  std::vector<std::uint32_t> slot(cloud.size(), UINT32_MAX);  // cloud index -> position in `points`
   points.reserve(cloud.size());
-  for (const auto& p : cloud)
-    if (isFinite(p)) points.push_back({p.x, p.y, p.z});
-  const PointsAdaptor adaptor{points};
-  const KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(12));
-
-  // First pass as in PCL: the mean distance to the k nearest neighbours (the nearest result is
-  // the point itself), square roots in double. Non-finite points score 0 and are not counted.
-  const std::size_t k = static_cast<std::size_t>(params.k) + 1;
-  std::vector<float> distances(indices.size(), 0.f);
-  std::vector<char> scored(indices.size(), 0);
-  parallelBlocks(indices.size(), 1024, [&](std::size_t begin, std::size_t end) {
-    std::vector<std::uint32_t> nearest(k);
-    std::vector<float> squared(k);
-    for (std::size_t i = begin; i < end; ++i) {
-      const auto& p = cloud[static_cast<std::size_t>(indices[i])];
-      if (!isFinite(p)) continue;
-      const float query[3] = {p.x, p.y, p.z};
-      const std::size_t found = tree.knnSearch(query, k, nearest.data(), squared.data());
-      if (found == 0) continue;
-      double sum = 0.0;
-      for (std::size_t j = 1; j < found; ++j) sum += std::sqrt(static_cast<double>(squared[j]));
-      distances[i] = static_cast<float>(sum / params.k);
-      scored[i] = 1;
+  for (std::size_t i = 0; i < cloud.size(); ++i)
+    if (isFinite(cloud[i])) {
+      slot[i] = static_cast<std::uint32_t>(points.size());
+      points.push_back({cloud[i].x, cloud[i].y, cloud[i].z});
     }
-  });
+  const MortonTree tree(points, kLeafSize);
+  std::vector<std::uint32_t> morton(points.size());  // position in `points` -> Morton position
+  for (std::size_t i = 0; i < tree.order.size(); ++i) morton[tree.order[i]] = static_cast<std::uint32_t>(i);
+  std::vector<char> need(points.size(), 0);
+  for (const int i : indices)
+    if (slot[static_cast<std::size_t>(i)] != UINT32_MAX) need[morton[slot[static_cast<std::size_t>(i)]]] = 1;
+  const std::vector<float> score = meanNeighbourDistances(tree, params.k, need);
+
+  // As PCL: non-finite points score 0 and are not counted.
+  std::vector<float> distances(indices.size(), 0.f);
+  int valid = 0;
+  for (std::size_t i = 0; i < indices.size(); ++i) {
+    const std::uint32_t s = slot[static_cast<std::size_t>(indices[i])];
+    if (s == UINT32_MAX) continue;
+    distances[i] = score[morton[s]];
+    ++valid;
+  }
 
   // Statistics in PCL's order and precision, so that the threshold is the same double.
-  const int valid = static_cast<int>(std::count(scored.begin(), scored.end(), 1));
   double sum = 0, squaredSum = 0;
   for (const float d : distances) {
     sum += d;

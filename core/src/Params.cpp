@@ -29,6 +29,7 @@ void visitParams(Params& p, Visitor&& v) {
   v("change", "visibility", p.change.visibility, 0, 1, "");
   v("change", "octree_resolution", p.change.octree_resolution, 0.01, 10, "m");
   v("change", "neighbour_voxels", p.change.neighbour_voxels, 0, 1, "");
+  v("change", "min_range", p.change.min_range, 0, 100, "m");
   v("change", "max_range", p.change.max_range, 0, 1000, "m");
   v("change", "match_tolerance", p.change.match_tolerance, 0.01, 5, "m");
   v("change", "image_azimuth_deg", p.change.image_azimuth_deg, 0.01, 5, "deg");

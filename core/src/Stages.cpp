@@ -109,8 +109,11 @@ std::vector<Indices> extractClusters(const Cloud& cloud, const Indices& indices,
 
 namespace {
 
-bool beyondRange(const Point& p, const Eigen::Vector3f& origin, double maxRange) {
-  return maxRange > 0 && (p.getVector3fMap() - origin).squaredNorm() > maxRange * maxRange;
+// Outside the judged range: beyond max_range, or so near that it is the vehicle itself.
+bool outsideJudgedRange(const Point& p, const Eigen::Vector3f& origin, const ChangeParams& params) {
+  const double range2 = (p.getVector3fMap() - origin).squaredNorm();
+  return range2 < params.min_range * params.min_range ||
+         (params.max_range > 0 && range2 > params.max_range * params.max_range);
 }
 
 }  // namespace
@@ -129,7 +132,7 @@ std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, con
   const int span = params.neighbour_voxels ? 1 : 0;
   for (std::size_t q = 0; q < query.size(); ++q) {
     const auto& p = cloud[static_cast<std::size_t>(query[q])];
-    if (beyondRange(p, queryOrigin, params.max_range)) {
+    if (outsideJudgedRange(p, queryOrigin, params)) {
       result[q] = Evidence::NotJudged;
       continue;
     }
@@ -264,7 +267,7 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
   std::vector<float> distance2(1);
   for (std::size_t q = 0; q < query.size(); ++q) {
     const auto& p = cloud[static_cast<std::size_t>(query[q])];
-    if (beyondRange(p, queryOrigin, params.max_range)) {
+    if (outsideJudgedRange(p, queryOrigin, params)) {
       result[q] = Evidence::NotJudged;
       continue;
     }

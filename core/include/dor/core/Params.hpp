@@ -37,6 +37,7 @@ struct ChangeParams {
   bool visibility = true;
   double octree_resolution = 0.3;          // m, leaf size of the octree (paper mode), [0.01, 10]
   bool neighbour_voxels = true;            // paper mode: a leaf counts as occupied when a neighbour is
+  double min_range = 2.5;                  // m, nearer points are the vehicle itself and not judged, [0, 100]
   double max_range = 0.0;                  // m, points beyond are not judged (0: no limit), [0, 1000]
   double match_tolerance = 0.3;            // m, a point with a counterpart this near is matched, [0.01, 5]
   double image_azimuth_deg = 0.2;          // deg, range image cell width, [0.01, 5]

@@ -37,7 +37,7 @@ enum class Evidence : std::uint8_t {
   Vacated,     // it has none, and it saw through that place (its return on that ray is farther)
   Occluded,    // it has none, but its return on that ray is nearer: hidden, no evidence
   Unobserved,  // it has no return on that ray (out of range or field of view)
-  NotJudged,   // beyond max_range from the query frame's sensor
+  NotJudged,   // nearer than min_range or beyond max_range from the query frame's sensor
 };
 
 // The paper's octree change detection: a query point is Vacated when its octree leaf (with
