@@ -15,7 +15,6 @@
 #include <QDoubleSpinBox>
 #include <QDragEnterEvent>
 #include <QDropEvent>
-#include <QElapsedTimer>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
@@ -161,8 +160,7 @@ MainWindow::~MainWindow() {
 
 void MainWindow::buildDocks() {
   params_ = new ParamPanel(this);
-  connect(params_, &ParamPanel::paramChanged, this,
-          [this](const QString& key, double value) { paramChanged(key, value); });
+  connect(params_, &ParamPanel::paramChanged, this, [this] { paramChanged(); });
   auto* scroll = new QScrollArea(this);
   scroll->setWidget(params_);
   scroll->setWidgetResizable(true);
@@ -606,15 +604,13 @@ void MainWindow::setParams(const dor::PipelineParams& p) {
   if (pair_) runner_->runNow(p);
 }
 
-void MainWindow::paramChanged(const QString& key, double value) {
+void MainWindow::paramChanged() {
   const auto problems = params().validate();
   params_->showProblems(problems);
   if (!problems.empty()) {
     note("not run: " + QString::fromStdString(problems.front()));
     return;
   }
-  (void)key;
-  (void)value;
   if (pair_) runner_->request(params());
 }
 

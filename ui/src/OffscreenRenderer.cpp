@@ -11,6 +11,7 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -37,6 +38,12 @@ vtkSmartPointer<vtkRenderWindow> makeWindow(int width, int height) {
   std::string why;
   if (!offscreenRenderingAvailable(&why)) throw std::runtime_error(why);
   auto window = vtkSmartPointer<vtkRenderWindow>::New();
+  // A display without GLX (or a broken driver) would fail deep inside VTK; ask once.
+  static const bool supported = window->SupportsOpenGL() != 0;
+  if (!supported)
+    throw std::runtime_error("the X display '" + std::string(std::getenv("DISPLAY")) +
+                             "' offers no usable OpenGL (GLX); install libgl1-mesa-dri or run under "
+                             "xvfb-run -a -s \"-screen 0 1920x1080x24\"");
   window->SetOffScreenRendering(1);
   window->SetMultiSamples(0);
   window->SetSize(width, height);

@@ -85,8 +85,10 @@ std::unique_ptr<PrivateDisplay> PrivateDisplay::startIfNeeded() {
       ::dup2(null, 2);
     }
     const std::string fd = std::to_string(fds[1]);
+    // -noreset: otherwise the server resets whenever its last client disconnects, and a render
+    // window opened just then finds no server.
     ::execl(xvfb.c_str(), "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1920x1080x24", "-nolisten",
-            "tcp", static_cast<char*>(nullptr));
+            "tcp", "-noreset", static_cast<char*>(nullptr));
     ::_exit(127);
   }
   ::close(fds[1]);

@@ -155,7 +155,7 @@ class MainWindow : public QMainWindow {
   void updateRangeControls();
   void showError(const QString& message);
   void note(const QString& message);
-  void paramChanged(const QString& key, double value);
+  void paramChanged();
   void setOverride(const ClusterKey& key, std::optional<bool> dynamic);
   std::optional<ClusterKey> keyOf(int clusterId) const;
   int idOf(const ClusterKey& key) const;

@@ -10,7 +10,7 @@ namespace dor::ui {
 class PrivateDisplay {
  public:
   // With DISPLAY set: nothing to do, returns null. Without: starts `Xvfb -displayfd ...
-  // -screen 0 1920x1080x24 -nolisten tcp` on a free display, waits until it accepts
+  // -screen 0 1920x1080x24 -nolisten tcp -noreset` on a free display, waits until it accepts
   // connections and sets DISPLAY. Throws std::runtime_error naming the fix when Xvfb is not
   // installed or does not start.
   static std::unique_ptr<PrivateDisplay> startIfNeeded();
