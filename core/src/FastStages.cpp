@@ -50,11 +50,25 @@ void parallelBlocks(std::size_t n, std::size_t block, const Work& work) {
   for (auto& t : pool) t.join();
 }
 
+// std::sort, the halves of large inputs on two threads.
+template <typename T>
+void parallelSort(std::vector<T>& v) {
+  if (v.size() < 32768 || std::thread::hardware_concurrency() < 2) {
+    std::sort(v.begin(), v.end());
+    return;
+  }
+  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::thread half([&] { std::sort(v.begin(), middle); });
+  std::sort(middle, v.end());
+  half.join();
+  std::inplace_merge(v.begin(), middle, v.end());
+}
+
 struct Box {
   float lo[3], hi[3];
 };
 
-// Squared gap between two boxes (in double) and between a box and a point (0 when they touch).
+// Squared gap between two boxes, in double (0 when they touch).
 double gap2(const Box& a, const Box& b) {
   double sum = 0;
   for (int d = 0; d < 3; ++d) {
@@ -64,13 +78,6 @@ double gap2(const Box& a, const Box& b) {
   }
   return sum;
 }
-float gap2(const Box& a, float x, float y, float z) {
-  const float gx = std::max(std::max(a.lo[0] - x, x - a.hi[0]), 0.f);
-  const float gy = std::max(std::max(a.lo[1] - y, y - a.hi[1]), 0.f);
-  const float gz = std::max(std::max(a.lo[2] - z, z - a.hi[2]), 0.f);
-  return gx * gx + gy * gy + gz * gz;
-}
-
 // Spreads the low 21 bits of v to every third bit.
 std::uint64_t spreadBits(std::uint64_t v) {
   v &= 0x1fffff;
@@ -110,7 +117,7 @@ class MortonTree {
             << (2 - d);
       keyed[i] = {code, static_cast<std::uint32_t>(i)};
     }
-    std::sort(keyed.begin(), keyed.end());
+    parallelSort(keyed);
     x.resize(n), y.resize(n), z.resize(n), order.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       order[i] = keyed[i].second;
@@ -186,77 +193,99 @@ __m128 shiftIn(__m128 a, __m128 b) {
   return _mm_shuffle_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(0, 0, 3, 3)), b, _MM_SHUFFLE(2, 1, 2, 0));
 }
 
-// offer() for the values d[0..count) with the list in V registers (memory round trips between
-// offers would stall on store forwarding). Values not below the current found-th are skipped
-// unless `all`.
+// offer() for each of d[0..count) with the list in V registers (memory round trips between
+// offers would stall on store forwarding).
 template <int V>
-void offerAll(float* slots, std::size_t found, const float* d, std::uint32_t count, bool all) {
+void offerInRegisters(float* slots, const float* d, std::uint32_t count) {
   __m128 list[V];
   for (int i = 0; i < V; ++i) list[i] = _mm_loadu_ps(slots + 4 * i);
-  const std::size_t lastVector = (found - 1) / 4, lastLane = (found - 1) % 4;
-  const auto worst = [&] {
-    alignas(16) float lanes[4];
-    _mm_store_ps(lanes, list[lastVector]);
-    return lanes[lastLane];
-  };
-  float bound = worst();
+  const __m128 sentinel = _mm_set1_ps(-INFINITY);
   for (std::uint32_t j = 0; j < count; ++j) {
-    if (!all && !(d[j] < bound)) continue;
     const __m128 value = _mm_set1_ps(d[j]);
-    __m128 previous = shiftIn(_mm_set1_ps(-INFINITY), list[0]);
+    __m128 previous = shiftIn(sentinel, list[0]);
     for (int i = 0; i < V; ++i) {
       const __m128 next = i + 1 < V ? shiftIn(list[i], list[i + 1]) : previous;
       list[i] = _mm_min_ps(list[i], _mm_max_ps(previous, value));
       previous = next;
     }
-    if (!all) bound = worst();
   }
   for (int i = 0; i < V; ++i) _mm_storeu_ps(slots + 4 * i, list[i]);
 }
 #endif
 
-// Offers d[0..count) to the list (see offer()).
-void offerAll(float* slots, std::size_t width, std::size_t found, const float* d, std::uint32_t count,
-              bool all) {
+// Offers each of d[0..count) to the list (see offer()).
+void offerEach(float* slots, std::size_t width, const float* d, std::uint32_t count) {
 #if defined(__SSE2__)
   switch (width / 4) {
     case 1:
-      return offerAll<1>(slots, found, d, count, all);
+      return offerInRegisters<1>(slots, d, count);
     case 2:
-      return offerAll<2>(slots, found, d, count, all);
+      return offerInRegisters<2>(slots, d, count);
     case 3:
-      return offerAll<3>(slots, found, d, count, all);
+      return offerInRegisters<3>(slots, d, count);
     case 4:
-      return offerAll<4>(slots, found, d, count, all);
+      return offerInRegisters<4>(slots, d, count);
     case 5:
-      return offerAll<5>(slots, found, d, count, all);
+      return offerInRegisters<5>(slots, d, count);
     default:
       break;
   }
 #endif
-  for (std::uint32_t j = 0; j < count; ++j)
-    if (all || d[j] < slots[found - 1]) offer(slots, width, d[j]);
+  for (std::uint32_t j = 0; j < count; ++j) offer(slots, width, d[j]);
 }
+
+constexpr std::uint32_t kChunk = 64;  // distances computed at a time
+
+// Offers those of d[0..count), count <= kChunk, below the list's found-th value, gathered first
+// without branches (which would mostly be mispredicted).
+void offerBelow(float* slots, std::size_t width, std::size_t found, const float* d, std::uint32_t count) {
+  float below[kChunk];
+  const float bound = slots[found - 1];
+  std::uint32_t kept = 0;
+  for (std::uint32_t j = 0; j < count; ++j) {
+    below[kept] = d[j];
+    kept += d[j] < bound;
+  }
+  offerEach(slots, width, below, kept);
+}
+
+// sqrt(v[0]) + sqrt(v[1]) + ... in double, added in this order (as PCL does).
+double sumOfRoots(const float* v, std::size_t n) {
+  double roots[256];
+  double sum = 0.0;
+  for (std::size_t from = 0; from < n; from += 256) {
+    const std::size_t count = std::min<std::size_t>(256, n - from);
+    std::size_t j = 0;
+#if defined(__SSE2__)
+    for (; j + 2 <= count; j += 2)
+      _mm_storeu_pd(roots + j, _mm_sqrt_pd(_mm_cvtps_pd(_mm_castpd_ps(
+                                   _mm_load_sd(reinterpret_cast<const double*>(v + from + j))))));
+#endif
+    for (; j < count; ++j) roots[j] = std::sqrt(static_cast<double>(v[from + j]));
+    for (j = 0; j < count; ++j) sum += roots[j];
+  }
+  return sum;
+}
+
+constexpr std::uint32_t kLeafSize = 48;  // points; measured best between 32 and 64
 
 // PCL's score for every point (Morton position) marked in `need`: the mean of the square roots of
 // the k + 1 smallest squared distances (float, as FLANN computes them) but the first, which is
 // the point itself, summed in ascending order in double. Per leaf: the k + 1 nearest among a few
 // points around it give each query an upper bound; then the points of the leaves within reach of
 // the leaf's box are scanned, skipping those whose box is beyond the query's current bound.
-constexpr std::uint32_t kLeafSize = 48;
-
 std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const std::vector<char>& need) {
+  // PCL asks for k + 1 neighbours, the point itself among them.
   const std::size_t n = tree.x.size(), found = std::min(n, static_cast<std::size_t>(k) + 1);
   std::vector<float> score(n, 0.f);
   if (found < 2) return score;
   constexpr std::size_t kLeavesPerTask = 16;
   const std::size_t width = (found + 3) / 4 * 4, stride = width + 4;
   const float *xs = tree.x.data(), *ys = tree.y.data(), *zs = tree.z.data();
-  // Offers the points [begin, end) to the list b of the query at (qx, qy, qz); distances first,
-  // in a loop the compiler vectorises.
+  // Offers the points [begin, end) to the list b of the query at (qx, qy, qz), all of them or
+  // those below its bound; distances first, in a loop the compiler vectorises.
   const auto scan = [&](float* b, float qx, float qy, float qz, std::uint32_t begin, std::uint32_t end,
                         bool all) {
-    constexpr std::uint32_t kChunk = 64;
     float d2[kChunk];
     for (std::uint32_t from = begin; from < end; from += kChunk) {
       const std::uint32_t count = std::min(kChunk, end - from);
@@ -264,13 +293,22 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
         const float dx = qx - xs[from + j], dy = qy - ys[from + j], dz = qz - zs[from + j];
         d2[j] = dx * dx + dy * dy + dz * dz;
       }
-      offerAll(b, width, found, d2, count, all);
+      if (all)
+        offerEach(b, width, d2, count);
+      else
+        offerBelow(b, width, found, d2, count);
     }
   };
   parallelBlocks(tree.leaves.size(), kLeavesPerTask, [&](std::size_t first, std::size_t last) {
     std::vector<float> best(kLeafSize * stride);
     std::vector<std::int32_t> stack;
-    std::vector<std::array<std::uint32_t, 3>> ranges;  // begin, end, node
+    struct Range {
+      std::uint32_t begin, end;
+      double gap2;  // to the leaf's box
+      const Box* box;
+    };
+    std::vector<Range> ranges;
+    std::vector<float> boxes, gaps;  // per range: lo x, y, z, hi x, y, z (planes of ranges.size())
     for (std::size_t l = first; l < last; ++l) {
       const auto& leaf = tree.nodes[static_cast<std::size_t>(tree.leaves[l])];
       if (std::none_of(need.begin() + leaf.begin, need.begin() + leaf.end, [](char c) { return c != 0; }))
@@ -284,8 +322,8 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
       std::uint32_t near0 = tree.nodes[static_cast<std::size_t>(up)].begin,
                     near1 = tree.nodes[static_cast<std::size_t>(up)].end;
       if (near1 - near0 > 8 * found) {
-        near0 = std::max<std::int64_t>(near0, std::int64_t{leaf.begin} - static_cast<std::int64_t>(found));
-        near1 = std::min<std::uint32_t>(near1, leaf.end + static_cast<std::uint32_t>(found));
+        near0 = std::max(near0, leaf.begin - std::min(leaf.begin, static_cast<std::uint32_t>(found)));
+        near1 = std::min(near1, leaf.end + static_cast<std::uint32_t>(found));
       }
       const std::size_t m = leaf.end - leaf.begin;
       for (std::size_t q = 0; q < m; ++q) {
@@ -307,27 +345,39 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
       stack.assign(1, 0);
       while (!stack.empty()) {
         const auto& node = tree.nodes[static_cast<std::size_t>(stack.back())];
-        const auto id = static_cast<std::uint32_t>(stack.back());
         stack.pop_back();
-        if ((node.begin >= near0 && node.end <= near1) || gap2(node.box, leaf.box) > reach2) continue;
+        if (node.begin >= near0 && node.end <= near1) continue;
+        const double gap = gap2(node.box, leaf.box);
+        if (gap > reach2) continue;
         if (node.left >= 0) {
           stack.push_back(node.right), stack.push_back(node.left);
           continue;
         }
-        if (node.begin < near0) ranges.push_back({node.begin, std::min(node.end, near0), id});
-        if (node.end > near1) ranges.push_back({std::max(node.begin, near1), node.end, id});
+        if (node.begin < near0) ranges.push_back({node.begin, std::min(node.end, near0), gap, &node.box});
+        if (node.end > near1) ranges.push_back({std::max(node.begin, near1), node.end, gap, &node.box});
       }
+      // Nearest first, so that the bounds shrink early; boxes in planes for a vectorised cull.
+      std::sort(ranges.begin(), ranges.end(), [](const Range& a, const Range& b) { return a.gap2 < b.gap2; });
+      const std::size_t r = ranges.size();
+      boxes.resize(6 * r), gaps.resize(r);
+      for (std::size_t j = 0; j < r; ++j)
+        for (int d = 0; d < 3; ++d)
+          boxes[d * r + j] = ranges[j].box->lo[d], boxes[(3 + d) * r + j] = ranges[j].box->hi[d];
       for (std::size_t q = 0; q < m; ++q) {
         const std::uint32_t i = leaf.begin + static_cast<std::uint32_t>(q);
         if (!need[i]) continue;
         float* b = &best[q * stride + 4];
         const float qx = xs[i], qy = ys[i], qz = zs[i];
-        for (const auto& [begin, end, id] : ranges)
-          if (gap2(tree.nodes[id].box, qx, qy, qz) <= b[found - 1] * (1 + 1e-5f) + 1e-30f)
-            scan(b, qx, qy, qz, begin, end, false);
-        double sum = 0.0;
-        for (std::size_t j = 1; j < found; ++j) sum += std::sqrt(static_cast<double>(b[j]));
-        score[i] = static_cast<float>(sum / k);
+        for (std::size_t j = 0; j < r; ++j) {
+          const float gx = std::max(std::max(boxes[j] - qx, qx - boxes[3 * r + j]), 0.f);
+          const float gy = std::max(std::max(boxes[r + j] - qy, qy - boxes[4 * r + j]), 0.f);
+          const float gz = std::max(std::max(boxes[2 * r + j] - qz, qz - boxes[5 * r + j]), 0.f);
+          gaps[j] = gx * gx + gy * gy + gz * gz;
+        }
+        for (std::size_t j = 0; j < r; ++j)
+          if (gaps[j] <= b[found - 1] * (1 + 1e-5f) + 1e-30f)
+            scan(b, qx, qy, qz, ranges[j].begin, ranges[j].end, false);
+        score[i] = static_cast<float>(sumOfRoots(b + 1, found - 1) / k);
       }
     }
   });
@@ -447,7 +497,7 @@ std::vector<Indices> extractClustersFast(const Cloud& cloud, const Indices& indi
     bits[d] = cells <= 1 ? 0 : static_cast<int>(std::ceil(std::log2(cells)));
   }
   if (bits[0] + bits[1] + bits[2] > 62) {  // absurd extent for the tolerance: let PCL handle it
-    clusters = extractClusters(cloud, indices, params);
+    clusters = extractClusters(cloud, ids, params);
     sortClusters(clusters);
     return clusters;
   }
@@ -461,7 +511,7 @@ std::vector<Indices> extractClustersFast(const Cloud& cloud, const Indices& indi
     };
     keyed[n] = {(at(0, p.x) << shiftX) | (at(1, p.y) << shiftY) | at(2, p.z), static_cast<std::uint32_t>(n)};
   }
-  std::sort(keyed.begin(), keyed.end());
+  parallelSort(keyed);
 
   // Points in cell order; per cell its key, first point and bounding box.
   std::vector<Xyz> points(ids.size());

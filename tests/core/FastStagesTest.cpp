@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <numeric>
 #include <random>
 #include <string>
@@ -59,7 +61,8 @@ double agreement(const Cloud& cloud, const Indices& indices, const OutlierResult
   for (int i : a.outliers) label[static_cast<std::size_t>(i)] |= 1;
   for (int i : b.outliers) label[static_cast<std::size_t>(i)] |= 2;
   std::size_t same = 0;
-  for (int i : indices) same += label[static_cast<std::size_t>(i)] == 0 || label[static_cast<std::size_t>(i)] == 3;
+  for (int i : indices)
+    same += label[static_cast<std::size_t>(i)] == 0 || label[static_cast<std::size_t>(i)] == 3;
   return static_cast<double>(same) / static_cast<double>(indices.size());
 }
 
@@ -67,14 +70,18 @@ void expectSameOutliers(const Cloud& cloud, const Indices& indices, const Outlie
   const auto reference = removeOutliers(cloud, indices, params);
   const auto fast = removeOutliersFast(cloud, indices, params);
   EXPECT_EQ(fast.inliers.size() + fast.outliers.size(), indices.size());
-  EXPECT_GE(agreement(cloud, indices, reference, fast), 0.999)
-      << "k " << params.k << " mul " << params.stddev_mul << ": pcl " << reference.outliers.size()
-      << " outliers, fast " << fast.outliers.size();
+  const double same = agreement(cloud, indices, reference, fast);
+  if (same < 1)
+    std::cout << "[   INFO   ] k " << params.k << " mul " << params.stddev_mul << ": "
+              << std::lround((1 - same) * static_cast<double>(indices.size())) << " labels differ from PCL\n";
+  EXPECT_GE(same, 0.999) << "k " << params.k << " mul " << params.stddev_mul << ": pcl "
+                         << reference.outliers.size() << " outliers, fast " << fast.outliers.size();
   // Input order: each list is `indices` filtered.
   std::vector<char> out(cloud.size(), 0);
   for (int i : fast.outliers) out[static_cast<std::size_t>(i)] = 1;
   OutlierResult expected;
-  for (int i : indices) (out[static_cast<std::size_t>(i)] ? expected.outliers : expected.inliers).push_back(i);
+  for (int i : indices)
+    (out[static_cast<std::size_t>(i)] ? expected.outliers : expected.inliers).push_back(i);
   EXPECT_EQ(fast.inliers, expected.inliers);
   EXPECT_EQ(fast.outliers, expected.outliers);
 }
@@ -163,7 +170,8 @@ TEST(FastStages, ClustersMatchPclOnRandomScenes) {
 TEST(FastStages, ClustersSplitAtTheToleranceAndDropOversizedOnes) {
   Cloud cloud;
   for (int i = 0; i < 20; ++i) cloud.push_back(Point{0.25f * static_cast<float>(i), 0, 0, 0});  // one chain
-  for (int i = 0; i < 12; ++i) cloud.push_back(Point{0.5f * static_cast<float>(i), 10, 0, 0});  // at 0.5: apart
+  for (int i = 0; i < 12; ++i)
+    cloud.push_back(Point{0.5f * static_cast<float>(i), 10, 0, 0});  // at 0.5: apart
   for (int i = 0; i < 15; ++i) cloud.push_back(Point{0.1f * static_cast<float>(i), 20, 0, 0});
   ClusterParams params;
   params.tolerance = 0.5;
@@ -173,11 +181,24 @@ TEST(FastStages, ClustersSplitAtTheToleranceAndDropOversizedOnes) {
   ASSERT_EQ(clusters.size(), 13u);  // the 20-point chain is dropped, each spaced point stands alone
   EXPECT_EQ(clusters[0].size(), 15u);
   EXPECT_EQ(clusters[0].front(), 32);
-  for (std::size_t c = 1; c < clusters.size(); ++c) EXPECT_EQ(clusters[c], (Indices{19 + static_cast<int>(c)}));
+  for (std::size_t c = 1; c < clusters.size(); ++c)
+    EXPECT_EQ(clusters[c], (Indices{19 + static_cast<int>(c)}));
   expectSameClusters(cloud, finiteIndices(cloud), params);
   EXPECT_TRUE(extractClustersFast(cloud, {}, params).empty());
   cloud.push_back(Point{NAN, 0, 0, 0});
   EXPECT_EQ(extractClustersFast(cloud, {static_cast<int>(cloud.size()) - 1}, params).size(), 0u);
+}
+
+TEST(FastStages, ClustersOfAHugeExtentStillMatch) {
+  Cloud cloud;  // too many cells for the grid's keys: handed to PCL
+  for (int i = 0; i < 30; ++i) cloud.push_back(Point{0.004f * static_cast<float>(i), 0, 0, 0});
+  for (int i = 0; i < 30; ++i) cloud.push_back(Point{1e18f, 0.004f * static_cast<float>(i), 0, 0});
+  ClusterParams params;
+  params.tolerance = 0.01;
+  const auto clusters = extractClustersFast(cloud, finiteIndices(cloud), params);
+  ASSERT_EQ(clusters.size(), 2u);
+  EXPECT_EQ(clusters[0].front(), 0);
+  expectSameClusters(cloud, finiteIndices(cloud), params);
 }
 
 TEST(FastStages, MatchPclOnGeneratedFrame) {
@@ -188,7 +209,8 @@ TEST(FastStages, MatchPclOnGeneratedFrame) {
   const Cloud& cloud = *sequence.frames[0].frame.cloud;
   const Indices all = finiteIndices(cloud);
   expectSameOutliers(cloud, all, OutlierParams{});
-  const auto rest = removeGround(cloud, removeOutliers(cloud, all, OutlierParams{}).inliers, GroundParams{}).rest;
+  const auto rest =
+      removeGround(cloud, removeOutliers(cloud, all, OutlierParams{}).inliers, GroundParams{}).rest;
   expectSameClusters(cloud, rest, ClusterParams{});
 }
 
@@ -198,7 +220,8 @@ TEST(FastStages, MatchPclOnKittiScan) {
   const Cloud& cloud = *frame.cloud;
   const Indices all = finiteIndices(cloud);
   expectSameOutliers(cloud, all, OutlierParams{});
-  const auto rest = removeGround(cloud, removeOutliers(cloud, all, OutlierParams{}).inliers, GroundParams{}).rest;
+  const auto rest =
+      removeGround(cloud, removeOutliers(cloud, all, OutlierParams{}).inliers, GroundParams{}).rest;
   ASSERT_GT(rest.size(), 10000u);
   expectSameClusters(cloud, rest, ClusterParams{});
 }

@@ -6,16 +6,17 @@
 #include "dor/core/Params.hpp"
 #include "dor/core/Stages.hpp"
 
-// Fast versions of two stages, with the results of PCL's (removeOutliers, extractClusters stay
-// the reference). Both use every hardware thread.
+// Fast versions of two stages with the results of PCL's; removeOutliers and extractClusters stay
+// as the reference. Both spread their work over the hardware threads.
 namespace dor {
 
 // The result of removeOutliers (PCL's StatisticalOutlierRemoval): a point's score is the mean
 // distance to its k nearest neighbours, itself excluded, among all finite points of `cloud` (PCL
 // searches the whole cloud, not only `indices`). Points scoring above mean + stddev_mul * stddev
 // of all scores are outliers; non-finite points are kept, as PCL does. Both lists keep the order
-// of `indices`. Scores are computed as PCL does (float squared distances, double sums), so labels
-// agree except where floating point rounding breaks a tie at the threshold.
+// of `indices`. Scores are computed as PCL computes them (float squared distances, square roots
+// summed in double in ascending order), so the labels are PCL's. Organized clouds (height > 1)
+// are searched exactly too; PCL switches to a projective neighbour search for those.
 OutlierResult removeOutliersFast(const Cloud& cloud, const Indices& indices, const OutlierParams& params);
 
 // The clusters of extractClusters (PCL's EuclideanClusterExtraction): connected components of
