@@ -9,6 +9,7 @@ add_library(dor_core STATIC
   src/Report.cpp
   src/Inputs.cpp
   src/Evaluation.cpp
+  src/FastStages.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/EgoMotion.cpp)
   target_sources(dor_core PRIVATE src/EgoMotion.cpp)

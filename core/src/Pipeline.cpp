@@ -12,6 +12,7 @@
 
 #include <pcl/search/kdtree.h>
 
+#include "dor/core/FastStages.hpp"
 #include "dor/core/Stages.hpp"
 
 namespace dor {
@@ -306,7 +307,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     s.stats[0].points_b = B.finite.size();
   });
   stage(1, [&] {
-    for (auto* f : {&A, &B}) f->outliers = removeOutliers(*f->cloud, f->finite, params.outliers);
+    for (auto* f : {&A, &B}) f->outliers = removeOutliersFast(*f->cloud, f->finite, params.outliers);
     s.stats[1].points_a = A.outliers.inliers.size();
     s.stats[1].points_b = B.outliers.inliers.size();
   });
@@ -319,7 +320,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     s.stats[2].points_b = B.ground.rest.size();
   });
   stage(3, [&] {
-    for (auto* f : {&A, &B}) f->clusters = extractClusters(*f->cloud, f->ground.rest, params.cluster);
+    for (auto* f : {&A, &B}) f->clusters = extractClustersFast(*f->cloud, f->ground.rest, params.cluster);
     s.stats[3].points_a = A.clusters.size();
     s.stats[3].points_b = B.clusters.size();
   });

@@ -7,6 +7,7 @@ add_executable(dor_core_tests
   PipelineTest.cpp
   KittiEndToEndTest.cpp
   SceneAccuracyTest.cpp
+  FastStagesTest.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/EgoMotionTest.cpp)
   target_sources(dor_core_tests PRIVATE EgoMotionTest.cpp)
