@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <future>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -327,21 +328,21 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   stage(4, [&] {
     // Each frame's non-ground points against everything the other frame saw (ground included).
     const ChangeParams& c = params.change;
-    if (c.visibility) {
-      A.evidence =
-          visibilityChange(*A.cloud, A.ground.rest, *B.cloud, B.outliers.inliers, c, A.origin, B.origin);
-      B.evidence =
-          visibilityChange(*B.cloud, B.ground.rest, *A.cloud, A.outliers.inliers, c, B.origin, A.origin);
-    } else {
-      A.evidence = octreeChange(*A.cloud, A.ground.rest, *B.cloud, B.outliers.inliers, c, A.origin);
-      B.evidence = octreeChange(*B.cloud, B.ground.rest, *A.cloud, A.outliers.inliers, c, B.origin);
-    }
+    const double maxShift = c.max_speed * gapSeconds(pair, c);
+    // Each frame against the other: the two halves touch disjoint outputs, so they run side by side.
+    auto judge = [&](FrameStages& self, const FrameStages& other) {
+      self.evidence = c.visibility ? visibilityChange(*self.cloud, self.ground.rest, *other.cloud,
+                                                      other.outliers.inliers, c, self.origin, other.origin)
+                                   : octreeChange(*self.cloud, self.ground.rest, *other.cloud,
+                                                  other.outliers.inliers, c, self.origin);
+      trackClusters(self, other, maxShift, c);
+    };
+    auto judgeB = std::async(std::launch::async, [&] { judge(B, A); });
+    judge(A, B);
+    judgeB.get();
     auto vacated = [](const std::vector<Evidence>& e) {
       return static_cast<std::size_t>(std::count(e.begin(), e.end(), Evidence::Vacated));
     };
-    const double maxShift = c.max_speed * gapSeconds(pair, c);
-    trackClusters(A, B, maxShift, c);
-    trackClusters(B, A, maxShift, c);
     s.stats[4].points_a = vacated(A.evidence);
     s.stats[4].points_b = vacated(B.evidence);
   });
