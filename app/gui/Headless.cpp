@@ -101,8 +101,9 @@ int runHeadless(const HeadlessOptions& options) {
     for (const auto& c : result.clusters) dynamicClusters += c.dynamic && c.frame == 0;
     std::cout << std::fixed << std::setprecision(1) << "A: " << pair.a.size() << " points, "
               << result.count(result.a, dor::PointLabel::Dynamic) << " removed in " << dynamicClusters
-              << " clusters; rendered a.png b.png clusters.png removed.png grid.png (" << w << "x" << h
-              << ") in " << ms << " ms; wrote " << options.out << "\n";
+              << (dynamicClusters == 1 ? " cluster" : " clusters")
+              << "; rendered a.png b.png clusters.png removed.png grid.png (" << w << "x" << h << ") in "
+              << ms << " ms; wrote " << options.out << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "dor-gui: error: " << e.what() << "\n";

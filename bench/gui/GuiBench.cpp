@@ -2,10 +2,12 @@
 // resolution) to the four viewports updated: pipeline re-run on the worker + scene rebuild +
 // render. Median of several changes, on the real KITTI pair (when present) and the demo scene.
 // Needs an X display; without one it starts a private Xvfb. The goal is under 100 ms.
+// Options: --runs N (changes per parameter), --window WxH (window size, default 1600x1000).
 #include <QVTKOpenGLNativeWidget.h>
 #include <QApplication>
 #include <QCoreApplication>
 #include <QElapsedTimer>
+#include <QSize>
 #include <QSurfaceFormat>
 #include <algorithm>
 #include <cstdio>
@@ -54,10 +56,10 @@ struct Figures {
   std::vector<double> total, pipeline, scene, render;
 };
 
-void bench(const std::string& name, std::shared_ptr<const dor::FramePair> pair, int runs) {
+void bench(const std::string& name, std::shared_ptr<const dor::FramePair> pair, int runs, QSize size) {
   dor::ui::MainWindow window;
   window.setErrorDialogsEnabled(false);
-  window.resize(1600, 1000);
+  window.resize(size);
   window.show();
   window.runner()->setDebounceMs(0);  // the debounce is a UI choice, not latency
   int shown = 0;
@@ -127,8 +129,13 @@ void bench(const std::string& name, std::shared_ptr<const dor::FramePair> pair, 
 
 int main(int argc, char** argv) {
   int runs = 9;
-  for (int i = 1; i < argc; ++i)
-    if (std::string(argv[i]) == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
+  QSize size(1600, 1000);
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
+    int w = 0, h = 0;
+    if (arg == "--window" && i + 1 < argc && std::sscanf(argv[++i], "%dx%d", &w, &h) == 2) size = QSize(w, h);
+  }
   std::unique_ptr<dor::ui::PrivateDisplay> display;
   try {
     display = dor::ui::PrivateDisplay::startIfNeeded();
@@ -149,12 +156,12 @@ int main(int argc, char** argv) {
     spec.kitti = kitti;
     spec.index_a = 0;
     spec.index_b = 1;
-    bench("KITTI 00 pair 0 1", std::make_shared<dor::FramePair>(dor::loadFramePair(spec)), runs);
+    bench("KITTI 00 pair 0 1", std::make_shared<dor::FramePair>(dor::loadFramePair(spec)), runs, size);
   } else {
     std::cout << "KITTI 00 pair 0 1: skipped, " << kitti << " is not there\n";
   }
   if (dor::ui::demoAvailable())
-    bench("demo scene", std::make_shared<dor::FramePair>(dor::ui::makeDemoPair()), runs);
+    bench("demo scene", std::make_shared<dor::FramePair>(dor::ui::makeDemoPair()), runs, size);
   else
     std::cout << "demo scene: skipped, built without dor_sim\n";
   return 0;

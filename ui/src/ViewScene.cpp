@@ -550,7 +550,8 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
       boxes.add(c.min, c.max, c.frame == 0 ? colours::kRemoved : colours::kRemovedInB);
       objects += c.frame == 0;
     }
-    title += " - " + std::to_string(objects) + " objects, " + thousands(removed) + " points of A";
+    title += " - " + std::to_string(objects) + (objects == 1 ? " object, " : " objects, ") +
+             thousands(removed) + " points of A";
     swatches = {{colours::kStaticScene, "static scene of A"},
                 {colours::kRemoved, "removed from A (box: its extent)"},
                 {colours::kRemovedInB, "box: removed object in B"}};
