@@ -12,24 +12,6 @@
 
 namespace dor {
 namespace fs = std::filesystem;
-namespace {
-
-std::vector<double> parseNumbers(const std::string& text, const std::string& where) {
-  std::istringstream in(text);
-  std::vector<double> values;
-  for (std::string w; in >> w;) {
-    try {
-      std::size_t used = 0;
-      values.push_back(std::stod(w, &used));
-      if (used != w.size()) throw std::invalid_argument(w);
-    } catch (...) {
-      throw std::runtime_error(where + ": '" + w + "' is not a number");
-    }
-  }
-  return values;
-}
-
-}  // namespace
 
 std::vector<Eigen::Matrix4d> readKittiPoses(const std::string& path) {
   std::ifstream in(path);

@@ -9,6 +9,21 @@
 
 namespace dor {
 
+std::vector<double> parseNumbers(const std::string& text, const std::string& where) {
+  std::istringstream in(text);
+  std::vector<double> values;
+  for (std::string w; in >> w;) {
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stod(w, &used));
+      if (used != w.size()) throw std::invalid_argument(w);
+    } catch (...) {
+      throw std::runtime_error(where + ": '" + w + "' is not a number");
+    }
+  }
+  return values;
+}
+
 Eigen::Matrix4d matrixFromRowMajor(const std::vector<double>& values, const std::string& what) {
   if (values.size() != 12 && values.size() != 16)
     throw std::runtime_error(what + ": expected 12 (3x4) or 16 (4x4) numbers, found " +
@@ -33,18 +48,7 @@ Eigen::Matrix4d readMatrixFile(const std::string& path) {
   buffer << in.rdbuf();
   std::string text = buffer.str();
   std::replace(text.begin(), text.end(), ',', ' ');
-  std::istringstream words(text);
-  std::vector<double> values;
-  for (std::string w; words >> w;) {
-    try {
-      std::size_t used = 0;
-      values.push_back(std::stod(w, &used));
-      if (used != w.size()) throw std::invalid_argument(w);
-    } catch (...) {
-      throw std::runtime_error(path + ": '" + w + "' is not a number");
-    }
-  }
-  return matrixFromRowMajor(values, path);
+  return matrixFromRowMajor(parseNumbers(text, path), path);
 }
 
 double rotationErrorDeg(const Eigen::Matrix4d& a, const Eigen::Matrix4d& b) {
