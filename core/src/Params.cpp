@@ -22,7 +22,6 @@ void visitParams(Params& p, Visitor&& v) {
   v("ground", "min_plane_points", p.ground.min_plane_points, 3, 1e7, "points");
   v("ground", "horizontal_only", p.ground.horizontal_only, 0, 1, "");
   v("ground", "max_tilt_deg", p.ground.max_tilt_deg, 0, 90, "deg");
-  v("ground", "cell_size", p.ground.cell_size, 0, 1000, "m");
   v("cluster", "tolerance", p.cluster.tolerance, 0.01, 10, "m");
   v("cluster", "min_size", p.cluster.min_size, 1, 1e7, "points");
   v("cluster", "max_size", p.cluster.max_size, 1, 1e7, "points");

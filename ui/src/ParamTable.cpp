@@ -32,8 +32,6 @@ const std::map<std::string, Entry>& table() {
        {"horizontal only", 0, 1, 1, 0, false, "Only remove planes near-perpendicular to up (keeps walls)"}},
       {"ground.max_tilt_deg",
        {"max tilt", 0, 45, 0.5, 1, false, "Allowed angle between plane normal and up"}},
-      {"ground.cell_size",
-       {"cell size", 0, 100, 1, 0, false, "Fit planes per cell of this size (0: whole cloud)"}},
       {"cluster.tolerance", {"tolerance", 0.05, 2.0, 0.01, 2, false, "Neighbour distance within a cluster"}},
       {"cluster.min_size", {"min size", 1, 5000, 1, 0, true, "Smaller clusters are noise"}},
       {"cluster.max_size",

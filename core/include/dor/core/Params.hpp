@@ -23,7 +23,6 @@ struct GroundParams {
   int min_plane_points = 2000;       // a smaller plane is not removed, [3, 1e7]
   bool horizontal_only = true;       // only planes near-perpendicular to the up axis (keeps walls)
   double max_tilt_deg = 12.0;        // deg, allowed angle between plane normal and up, [0, 90]
-  double cell_size = 0.0;            // m, fit planes per cell of this size (0: whole cloud), [0, 1000]
 };
 
 struct ClusterParams {
