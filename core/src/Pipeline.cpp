@@ -95,7 +95,6 @@ struct IncrementalPipeline::State {
   int validStages = 0;                 // stages [0, validStages) are cached
   std::vector<StageStats> stats = std::vector<StageStats>(kStages.size());
   std::vector<std::string> recomputed;
-  std::vector<std::string> stageWarnings;
 };
 
 IncrementalPipeline::IncrementalPipeline(std::shared_ptr<const FramePair> pair)
