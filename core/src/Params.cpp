@@ -51,6 +51,8 @@ void visitParams(Params& p, Visitor&& v) {
   v("decision", "min_motion_inliers", p.decision.min_motion_inliers, 0, 1, "");
   v("decision", "grow_objects", p.decision.grow_objects, 0, 1, "");
   v("decision", "object_min_height", p.decision.object_min_height, 0, 2, "m");
+  v("decision", "shadow_depth", p.decision.shadow_depth, 0, 20, "m");
+  v("decision", "shadow_above", p.decision.shadow_above, 0, 5, "m");
   v("", "keep_noise", p.keep_noise, 0, 1, "");
 }
 

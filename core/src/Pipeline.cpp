@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <future>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -82,10 +83,13 @@ struct FrameStages {
   OutlierResult outliers;
   GroundResult ground;
   std::vector<Indices> clusters;
-  std::vector<Evidence> evidence;      // per point of `ground.rest`, by position
-  std::vector<int> partner;            // per cluster: the other frame's cluster it matches, or -1
-  std::vector<ClusterMotion> motion;   // per cluster: its translation onto that partner
-  std::vector<char> motionObservable;  // per cluster: thick enough for that translation to count
+  std::vector<Evidence> evidence;     // per point of `ground.rest`, by position
+  std::vector<int> partner;           // per cluster: the other frame's cluster it matches, or -1
+  std::vector<ClusterMotion> motion;  // per cluster: its translation onto that partner
+  // Per cluster, the horizontal directions in which that translation is evidence of motion: a
+  // flat cluster (one face of a wall or a car) slides along itself, so only its motion across
+  // the face counts. Unit normal of the face, or zero when the cluster is thick enough for all.
+  std::vector<Eigen::Vector2f> faceNormal;
 };
 
 struct IncrementalPipeline::State {
@@ -147,15 +151,20 @@ Eigen::Vector3f centroidOf(const Cloud& cloud, const Indices& members) {
 // Pairs each cluster with the nearest similar-sized cluster of the other frame and registers
 // it there, giving its translation between the frames.
 void trackClusters(FrameStages& self, const FrameStages& other, double maxShift, const ChangeParams& params) {
-  // Spread across the main horizontal axis, or -1 when the cluster is not tracked at all.
-  auto thickness = [&](const Cloud& cloud, const Indices& members) -> float {
-    if (static_cast<int>(members.size()) < params.min_track_points) return -1;
+  // Spread across the main horizontal axis (spread < 0: the cluster is not tracked at all) and
+  // the direction of that spread.
+  struct Shape {
+    float spread = -1;
+    Eigen::Vector2f minorAxis = Eigen::Vector2f::Zero();
+  };
+  auto shapeOf = [&](const Cloud& cloud, const Indices& members) -> Shape {
+    if (static_cast<int>(members.size()) < params.min_track_points) return {};
     Eigen::Vector2f lo = Eigen::Vector2f::Constant(INFINITY), hi = -lo, mean = Eigen::Vector2f::Zero();
     for (int i : members) {
       const Eigen::Vector2f p = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>();
       lo = lo.cwiseMin(p), hi = hi.cwiseMax(p), mean += p;
     }
-    if ((hi - lo).maxCoeff() > params.max_track_extent) return -1;
+    if ((hi - lo).maxCoeff() > params.max_track_extent) return {};
     mean /= static_cast<float>(members.size());
     Eigen::Matrix2f covariance = Eigen::Matrix2f::Zero();
     for (int i : members) {
@@ -163,17 +172,17 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
       covariance += d * d.transpose();
     }
     covariance /= static_cast<float>(members.size());
-    return std::sqrt(
-        std::max(0.f, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f>(covariance).eigenvalues()(0)));
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f> solver(covariance);
+    return {std::sqrt(std::max(0.f, solver.eigenvalues()(0))), solver.eigenvectors().col(0)};
   };
   std::vector<char> otherTrackable;
-  for (const auto& c : other.clusters) otherTrackable.push_back(thickness(*other.cloud, c) >= 0);
+  for (const auto& c : other.clusters) otherTrackable.push_back(shapeOf(*other.cloud, c).spread >= 0);
   std::vector<Eigen::Vector3f> mine, theirs;
   for (const auto& c : self.clusters) mine.push_back(centroidOf(*self.cloud, c));
   for (const auto& c : other.clusters) theirs.push_back(centroidOf(*other.cloud, c));
   self.partner.assign(self.clusters.size(), -1);
   self.motion.assign(self.clusters.size(), ClusterMotion{});
-  self.motionObservable.assign(self.clusters.size(), 0);
+  self.faceNormal.assign(self.clusters.size(), Eigen::Vector2f::Zero());
   // Which cluster of the other frame holds the points right where this cluster's points are.
   Indices clustered;
   std::vector<int> clusterOf;
@@ -201,11 +210,9 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
     return 2 * bestVotes >= static_cast<int>(members.size()) ? best : -1;
   };
   for (std::size_t k = 0; k < self.clusters.size(); ++k) {
-    const float spread = thickness(*self.cloud, self.clusters[k]);
-    if (spread < 0) continue;
-    // A flat cluster (one face of a wall or a car) slides along itself: its motion is estimated
-    // but is no evidence of moving.
-    self.motionObservable[k] = spread >= params.min_track_thickness;
+    const Shape shape = shapeOf(*self.cloud, self.clusters[k]);
+    if (shape.spread < 0) continue;
+    if (shape.spread < params.min_track_thickness) self.faceNormal[k] = shape.minorAxis;
     // Mostly still in place: register against what is there (an object sliding along itself,
     // or the same object clustered differently); otherwise the nearest similar cluster.
     self.partner[k] = inPlacePartner(self.clusters[k]);
@@ -222,6 +229,67 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
     if (self.partner[k] < 0) continue;
     self.motion[k] = registerCluster(*self.cloud, self.clusters[k], *other.cloud,
                                      other.clusters[static_cast<std::size_t>(self.partner[k])]);
+  }
+}
+
+// Sensor-centred view of a point: azimuth (rad), horizontal range (m) and height.
+struct SensorView {
+  float azimuth, range, z;
+};
+SensorView viewFrom(const Eigen::Vector3f& origin, const Eigen::Vector3f& p) {
+  const Eigen::Vector2f d = (p - origin).head<2>();
+  return {std::atan2(d.y(), d.x()), d.norm(), p.z()};
+}
+float wrappedAngle(float a) {
+  return std::remainder(a, 2.0f * static_cast<float>(M_PI));
+}
+
+// A removed cluster also takes the kept clusters in its shadow: the parts of the same object the
+// clustering cut off (a car's roof set back from its rear face, a truck's underside).
+void absorbShadowedClusters(std::vector<Cluster>& clusters, std::size_t first, const FrameStages& fs,
+                            FrameLabels& out, const PipelineParams& params) {
+  const DecisionParams& d = params.decision;
+  const float lateral = static_cast<float>(params.cluster.tolerance);
+  struct Shadow {
+    std::size_t cluster;
+    float azimuth, halfWidth, nearest, farthest, top;
+  };
+  std::vector<Shadow> shadows;
+  for (std::size_t k = first; k < clusters.size(); ++k) {
+    const Cluster& c = clusters[k];
+    if (!c.dynamic) continue;
+    const float centre = viewFrom(fs.origin, c.centroid).azimuth;
+    Shadow sh{k, centre, 0, INFINITY, 0, c.max.z() + static_cast<float>(d.shadow_above)};
+    for (int i : c.indices) {
+      const SensorView v = viewFrom(fs.origin, (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap());
+      sh.halfWidth = std::max(sh.halfWidth, std::abs(wrappedAngle(v.azimuth - centre)));
+      sh.nearest = std::min(sh.nearest, v.range);
+      sh.farthest = std::max(sh.farthest, v.range);
+    }
+    shadows.push_back(sh);
+  }
+  for (std::size_t k = first; k < clusters.size(); ++k) {
+    Cluster& c = clusters[k];
+    if (c.dynamic) continue;
+    for (const Shadow& sh : shadows) {
+      const Cluster& owner = clusters[sh.cluster];
+      if (owner.indices.size() <= c.indices.size()) continue;
+      std::size_t inside = 0;
+      for (int i : c.indices) {
+        const SensorView v = viewFrom(fs.origin, (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap());
+        inside +=
+            std::abs(wrappedAngle(v.azimuth - sh.azimuth)) * v.range <= sh.halfWidth * v.range + lateral &&
+            v.range >= sh.nearest - lateral && v.range <= sh.farthest + static_cast<float>(d.shadow_depth) &&
+            v.z <= sh.top;
+      }
+      if (inside < c.indices.size()) continue;
+      c.dynamic = true;
+      c.reason = "in the shadow of removed cluster " + std::to_string(owner.id) + " (" + c.reason + ")";
+      for (int i : c.indices) {
+        out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
+      }
+      break;
+    }
   }
 }
 
@@ -353,6 +421,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     const double gap = gapSeconds(pair, params.change);
     for (int f = 0; f < 2; ++f) {
       const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
+      const FrameStages& other = s.frames[static_cast<std::size_t>(1 - f)];
       FrameLabels& out = f == 0 ? result.a : result.b;
       const std::size_t n = f == 0 ? pair.a.size() : pair.b.size();
       out.labels.assign(n, static_cast<std::uint8_t>(PointLabel::Noise));
@@ -412,14 +481,25 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
                      : c.speed < d.fast_speed     ? MotionClass::SlowMoving
                                                   : MotionClass::FastMoving;
         }
-        const bool trackedMoving = d.motion_cue && c.match >= 0 && fs.motionObservable[k] &&
-                                   motion.inlier_share >= d.min_motion_inliers && c.speed >= d.moving_speed;
+        const Eigen::Vector2f& normal = fs.faceNormal[k];
+        const double observableSpeed =
+            normal.isZero() ? c.speed : std::abs(c.displacement.head<2>().dot(normal)) / gap;
+        // A face that moved across itself left its old place, so most of it cannot still be matched.
+        const double matchedShare =
+            static_cast<double>(c.judged - c.displaced) / static_cast<double>(members.size());
+        const bool trackedMoving =
+            d.motion_cue && c.match >= 0 && motion.inlier_share >= d.min_motion_inliers &&
+            observableSpeed >= d.moving_speed &&
+            (normal.isZero() ||
+             (matchedShare <= 1 - d.displaced_share &&
+              other.partner[static_cast<std::size_t>(fs.partner[k])] == static_cast<int>(k)));
         if (static_cast<int>(members.size()) < d.min_cluster_points) {
           c.reason = "too small to judge";
         } else if (trackedMoving) {
           c.dynamic = true;
-          c.reason = "tracked moving at " + std::to_string(c.speed).substr(0, 4) + " m/s (" +
-                     percent(motion.inlier_share) + " of points aligned)";
+          c.reason = "tracked moving at " + std::to_string(observableSpeed).substr(0, 4) + " m/s" +
+                     (normal.isZero() ? "" : " across its face") + " (" + percent(motion.inlier_share) +
+                     " of points aligned)";
         } else if (c.judged == 0 || c.observed_share < d.min_observed_share) {
           c.reason = "not enough observed by the other frame (" + percent(c.observed_share) + " < " +
                      percent(d.min_observed_share) + "; " + std::to_string(c.occluded) + " occluded, " +
@@ -439,7 +519,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         }
         result.clusters.push_back(std::move(c));
       }
-      if (params.decision.grow_objects) growDynamicClusters(result.clusters, firstCluster, fs, out, params);
+      if (params.decision.grow_objects) {
+        absorbShadowedClusters(result.clusters, firstCluster, fs, out, params);
+        growDynamicClusters(result.clusters, firstCluster, fs, out, params);
+      }
     }
   });
   s.stats[5].name = kStages[5];

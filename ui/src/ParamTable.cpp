@@ -88,6 +88,10 @@ const std::map<std::string, Entry>& table() {
        {"grow objects", 0, 1, 1, 0, false,
         "Take wheels, underside and nearby noise along with a removed object"}},
       {"decision.object_min_height", {"object min height", 0, 0.5, 0.01, 2, false, "Above the ground plane"}},
+      {"decision.shadow_depth",
+       {"shadow depth", 0, 5, 0.1, 1, false, "Kept clusters this far behind a removed one go with it"}},
+      {"decision.shadow_above",
+       {"shadow above", 0, 2, 0.05, 2, false, "How far over a removed cluster's top"}},
       {"keep_noise", {"keep noise", 0, 1, 1, 0, false, "Noise points stay in the static scene"}},
   };
   return entries;

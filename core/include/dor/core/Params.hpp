@@ -70,7 +70,12 @@ struct DecisionParams {
   // A removed cluster takes along the ground points inside its footprint that stand this high
   // above the plane (wheels, underside) and the noise points within the cluster tolerance.
   bool grow_objects = true;
-  double object_min_height = 0.08;  // m, [0, 2]
+  double object_min_height = 0.04;  // m, [0, 2]
+  // It also takes the kept clusters hidden in its shadow: seen from the sensor within its
+  // azimuths, at most `shadow_depth` behind its farthest point and `shadow_above` over its top
+  // (the roof or the far end of a car whose near face was removed, a truck's underside).
+  double shadow_depth = 2.0;  // m, [0, 20]
+  double shadow_above = 0.7;  // m, [0, 5]
 };
 
 struct PipelineParams {
