@@ -48,6 +48,7 @@ void visitParams(Params& p, Visitor&& v) {
   v("decision", "fast_speed", p.decision.fast_speed, 0, 100, "m/s");
   v("decision", "motion_cue", p.decision.motion_cue, 0, 1, "");
   v("decision", "moving_speed", p.decision.moving_speed, 0, 100, "m/s");
+  v("decision", "motion_noise_factor", p.decision.motion_noise_factor, 0, 100, "");
   v("decision", "min_motion_inliers", p.decision.min_motion_inliers, 0, 1, "");
   v("decision", "grow_objects", p.decision.grow_objects, 0, 1, "");
   v("decision", "object_min_height", p.decision.object_min_height, 0, 2, "m");

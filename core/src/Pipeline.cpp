@@ -232,82 +232,108 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
   }
 }
 
-// Sensor-centred view of a point: azimuth (rad), horizontal range (m) and height.
-struct SensorView {
-  float azimuth, range, z;
-};
-SensorView viewFrom(const Eigen::Vector3f& origin, const Eigen::Vector3f& p) {
-  const Eigen::Vector2f d = (p - origin).head<2>();
-  return {std::atan2(d.y(), d.x()), d.norm(), p.z()};
-}
-float wrappedAngle(float a) {
-  return std::remainder(a, 2.0f * static_cast<float>(M_PI));
+// Cluster k of `self` and its partner chose each other.
+bool mutualPartner(const FrameStages& self, const FrameStages& other, std::size_t k) {
+  const int j = self.partner[k];
+  return j >= 0 && other.partner[static_cast<std::size_t>(j)] == static_cast<int>(k);
 }
 
-// A removed cluster also takes the kept clusters in its shadow: the parts of the same object the
-// clustering cut off (a car's roof set back from its rear face, a truck's underside).
-void absorbShadowedClusters(std::vector<Cluster>& clusters, std::size_t first, const FrameStages& fs,
-                            FrameLabels& out, const PipelineParams& params) {
-  const DecisionParams& d = params.decision;
-  const float lateral = static_cast<float>(params.cluster.tolerance);
-  struct Shadow {
-    std::size_t cluster;
-    float azimuth, halfWidth, nearest, farthest, top;
-  };
-  std::vector<Shadow> shadows;
-  for (std::size_t k = first; k < clusters.size(); ++k) {
-    const Cluster& c = clusters[k];
-    if (!c.dynamic) continue;
-    const float centre = viewFrom(fs.origin, c.centroid).azimuth;
-    Shadow sh{k, centre, 0, INFINITY, 0, c.max.z() + static_cast<float>(d.shadow_above)};
+// Median horizontal shift of the mutually tracked clusters of both frames. Most of a scene stands
+// still, so this is what an error of the B-to-A transform makes static clusters appear to move.
+double trackedShiftMedian(const FrameStages& a, const FrameStages& b) {
+  std::vector<float> shifts;
+  for (const auto* f : {&a, &b})
+    for (std::size_t k = 0; k < f->clusters.size(); ++k)
+      if (mutualPartner(*f, f == &a ? b : a, k)) shifts.push_back(f->motion[k].translation.head<2>().norm());
+  if (shifts.empty()) return 0;
+  std::nth_element(shifts.begin(), shifts.begin() + static_cast<std::ptrdiff_t>(shifts.size() / 2),
+                   shifts.end());
+  return shifts[shifts.size() / 2];
+}
+
+// The space a removed cluster hides from its sensor: its azimuths (widened by `lateral` metres),
+// from its nearest point to `shadow_depth` behind its farthest, up to `shadow_above` over its
+// top. Other parts of the same object that the clustering cut off are in there (a car's roof set
+// back from its rear face, a truck's underside).
+class Shadow {
+ public:
+  Shadow(const Cluster& c, const Cloud& cloud, const Eigen::Vector3f& origin, const DecisionParams& d,
+         float lateral)
+      : origin_(origin.head<2>()), lateral_(lateral), top_(c.max.z() + static_cast<float>(d.shadow_above)) {
+    azimuth_ = azimuthOf(c.centroid.head<2>() - origin_);
     for (int i : c.indices) {
-      const SensorView v = viewFrom(fs.origin, (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap());
-      sh.halfWidth = std::max(sh.halfWidth, std::abs(wrappedAngle(v.azimuth - centre)));
-      sh.nearest = std::min(sh.nearest, v.range);
-      sh.farthest = std::max(sh.farthest, v.range);
+      const Eigen::Vector2f p = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>() - origin_;
+      halfWidth_ = std::max(halfWidth_, std::abs(angleFromCentre(p)));
+      nearest_ = std::min(nearest_, p.norm());
+      farthest_ = std::max(farthest_, p.norm());
     }
-    shadows.push_back(sh);
+    farthest_ += static_cast<float>(d.shadow_depth);
+    nearest_ -= lateral;
   }
-  for (std::size_t k = first; k < clusters.size(); ++k) {
-    Cluster& c = clusters[k];
-    if (c.dynamic) continue;
-    for (const Shadow& sh : shadows) {
-      const Cluster& owner = clusters[sh.cluster];
-      if (owner.indices.size() <= c.indices.size()) continue;
-      std::size_t inside = 0;
-      for (int i : c.indices) {
-        const SensorView v = viewFrom(fs.origin, (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap());
-        inside +=
-            std::abs(wrappedAngle(v.azimuth - sh.azimuth)) * v.range <= sh.halfWidth * v.range + lateral &&
-            v.range >= sh.nearest - lateral && v.range <= sh.farthest + static_cast<float>(d.shadow_depth) &&
-            v.z <= sh.top;
-      }
-      if (inside < c.indices.size()) continue;
-      c.dynamic = true;
-      c.reason = "in the shadow of removed cluster " + std::to_string(owner.id) + " (" + c.reason + ")";
-      for (int i : c.indices) {
-        out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
-      }
-      break;
-    }
+  bool contains(const Eigen::Vector3f& point) const {
+    if (point.z() > top_) return false;
+    const Eigen::Vector2f p = point.head<2>() - origin_;
+    const float range = p.norm();
+    return range >= nearest_ && range <= farthest_ &&
+           std::abs(angleFromCentre(p)) * range <= halfWidth_ * range + lateral_;
+  }
+
+ private:
+  static float azimuthOf(const Eigen::Vector2f& p) { return std::atan2(p.y(), p.x()); }
+  float angleFromCentre(const Eigen::Vector2f& p) const {
+    return std::remainder(azimuthOf(p) - azimuth_, 2.0f * static_cast<float>(M_PI));
+  }
+  Eigen::Vector2f origin_;
+  float lateral_, top_, azimuth_ = 0, halfWidth_ = 0, nearest_ = INFINITY, farthest_ = 0;
+};
+
+void markDynamic(Cluster& c, const Indices& points, FrameLabels& out) {
+  for (int i : points) {
+    out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
+    out.cluster[static_cast<std::size_t>(i)] = c.id;
   }
 }
 
-// A removed object goes whole: its wheels and underside (ground points standing above the plane
-// inside its footprint) and the stray points beside it (noise) go with it.
+// A removed object goes whole. The kept clusters in its shadow go with it, then the ground points
+// standing above the plane in its footprint or shadow (wheels, underside) and the noise points
+// beside it or in its shadow.
 void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, const FrameStages& fs,
                          FrameLabels& out, const PipelineParams& params) {
   const float tolerance = static_cast<float>(params.cluster.tolerance);
+  std::vector<std::pair<std::size_t, Shadow>> shadows;
+  for (std::size_t k = first; k < clusters.size(); ++k)
+    if (clusters[k].dynamic)
+      shadows.emplace_back(k, Shadow(clusters[k], *fs.cloud, fs.origin, params.decision, tolerance));
+  for (std::size_t k = first; k < clusters.size(); ++k) {
+    Cluster& c = clusters[k];
+    if (c.dynamic) continue;
+    for (const auto& [owner, shadow] : shadows) {
+      if (clusters[owner].indices.size() <= c.indices.size()) continue;
+      const bool hidden = std::all_of(c.indices.begin(), c.indices.end(), [&, &shadow = shadow](int i) {
+        return shadow.contains((*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap());
+      });
+      if (!hidden) continue;
+      c.dynamic = true;
+      c.reason =
+          "in the shadow of removed cluster " + std::to_string(clusters[owner].id) + " (" + c.reason + ")";
+      markDynamic(c, c.indices, out);
+      break;
+    }
+  }
+
   const float minHeight = static_cast<float>(params.decision.object_min_height);
   const auto noise = static_cast<std::uint8_t>(PointLabel::Noise);
   for (std::size_t k = first; k < clusters.size(); ++k) {
     Cluster& c = clusters[k];
     if (!c.dynamic) continue;
+    const Shadow shadow(c, *fs.cloud, fs.origin, params.decision, tolerance);
     const Indices core = c.indices;
     Indices grown;
     for (int i : fs.ground.ground) {
       const Eigen::Vector3f p = (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap();
-      if (p.x() < c.min.x() || p.y() < c.min.y() || p.x() > c.max.x() || p.y() > c.max.y()) continue;
+      const bool underneath =
+          p.x() >= c.min.x() && p.y() >= c.min.y() && p.x() <= c.max.x() && p.y() <= c.max.y();
+      if (!underneath) continue;
       float height = INFINITY;
       for (const auto& plane : fs.ground.planes)
         height = std::min(height, std::abs(plane.head<3>().dot(p) + plane[3]));
@@ -317,20 +343,19 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
     for (int i : fs.finite) {
       if (out.labels[static_cast<std::size_t>(i)] != noise) continue;
       const Eigen::Vector3f p = (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap();
-      if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
-      for (int j : core) {
-        if (((*fs.cloud)[static_cast<std::size_t>(j)].getVector3fMap() - p).squaredNorm() <=
-            tolerance * tolerance) {
-          grown.push_back(i);
-          break;
-        }
+      if (shadow.contains(p)) {
+        grown.push_back(i);
+        continue;
       }
+      if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
+      const bool beside = std::any_of(core.begin(), core.end(), [&](int j) {
+        return ((*fs.cloud)[static_cast<std::size_t>(j)].getVector3fMap() - p).squaredNorm() <=
+               tolerance * tolerance;
+      });
+      if (beside) grown.push_back(i);
     }
-    for (int i : grown) {
-      out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
-      out.cluster[static_cast<std::size_t>(i)] = c.id;
-      c.indices.push_back(i);
-    }
+    markDynamic(c, grown, out);
+    c.indices.insert(c.indices.end(), grown.begin(), grown.end());
     if (!grown.empty())
       c.reason += "; " + std::to_string(grown.size()) + " ground or stray points taken along";
   }
@@ -419,6 +444,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   const double decisionMs = timed([&] {
     int nextId = 0;
     const double gap = gapSeconds(pair, params.change);
+    const double poseNoise = trackedShiftMedian(A, B);
+    result.tracked_shift_median = poseNoise;
     for (int f = 0; f < 2; ++f) {
       const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
       const FrameStages& other = s.frames[static_cast<std::size_t>(1 - f)];
@@ -482,17 +509,19 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
                                                   : MotionClass::FastMoving;
         }
         const Eigen::Vector2f& normal = fs.faceNormal[k];
-        const double observableSpeed =
-            normal.isZero() ? c.speed : std::abs(c.displacement.head<2>().dot(normal)) / gap;
-        // A face that moved across itself left its old place, so most of it cannot still be matched.
+        const double observableShift = normal.isZero() ? c.displacement.head<2>().norm()
+                                                       : std::abs(c.displacement.head<2>().dot(normal));
+        const double observableSpeed = observableShift / gap;
+        // A face that moved across itself by more than the match tolerance left its old place,
+        // so most of it cannot still be matched.
         const double matchedShare =
             static_cast<double>(c.judged - c.displaced) / static_cast<double>(members.size());
-        const bool trackedMoving =
-            d.motion_cue && c.match >= 0 && motion.inlier_share >= d.min_motion_inliers &&
-            observableSpeed >= d.moving_speed &&
-            (normal.isZero() ||
-             (matchedShare <= 1 - d.displaced_share &&
-              other.partner[static_cast<std::size_t>(fs.partner[k])] == static_cast<int>(k)));
+        const bool faceLeft = normal.isZero() || observableShift <= params.change.match_tolerance ||
+                              matchedShare <= 1 - d.displaced_share;
+        const bool trackedMoving = d.motion_cue && mutualPartner(fs, other, k) &&
+                                   motion.inlier_share >= d.min_motion_inliers &&
+                                   observableSpeed >= d.moving_speed &&
+                                   observableShift >= d.motion_noise_factor * poseNoise && faceLeft;
         if (static_cast<int>(members.size()) < d.min_cluster_points) {
           c.reason = "too small to judge";
         } else if (trackedMoving) {
@@ -519,10 +548,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         }
         result.clusters.push_back(std::move(c));
       }
-      if (params.decision.grow_objects) {
-        absorbShadowedClusters(result.clusters, firstCluster, fs, out, params);
-        growDynamicClusters(result.clusters, firstCluster, fs, out, params);
-      }
+      if (params.decision.grow_objects) growDynamicClusters(result.clusters, firstCluster, fs, out, params);
     }
   });
   s.stats[5].name = kStages[5];
@@ -535,6 +561,11 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   result.b_to_a = pair.b_to_a;
   result.b_in_a = B.cloud;
   result.warnings = pair.warnings;
+  if (result.tracked_shift_median > params.change.match_tolerance / 2)
+    result.warnings.push_back(
+        "the clusters tracked between the frames moved by a median " +
+        std::to_string(static_cast<int>(std::lround(100 * result.tracked_shift_median))) +
+        " cm: the B-to-A transform looks off and static objects may be removed (try --align refine)");
   for (const auto& w : A.ground.warnings) result.warnings.push_back("A: " + w);
   for (const auto& w : B.ground.warnings) result.warnings.push_back("B: " + w);
   return result;

@@ -71,6 +71,7 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
   }
   report["clusters"] = clusters;
   report["warnings"] = result.warnings;
+  report["tracked_shift_median_m"] = result.tracked_shift_median;
   return report;
 }
 

@@ -2,6 +2,7 @@
 // scenes and on the real KITTI pair.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 
@@ -65,8 +66,8 @@ TEST_P(GeneratedScenes, DefaultsKeepTheStaticSceneAndRemoveMovers) {
   const auto [motion, gap] = GetParam();
   const Scored s = runScene(motion, gap);
   std::cout << "SA " << s.eval.sa << " DA " << s.eval.da << " IoU " << s.eval.iou << "\n";
-  EXPECT_GE(s.eval.sa, 99.5);
-  EXPECT_GE(s.eval.da, 90.0);
+  EXPECT_GE(s.eval.sa, 99.8);
+  EXPECT_GE(s.eval.da, 97.0);
   // The parked car that the truck hides in B stays.
   EXPECT_GE(keptShare(s, objectNamed(s.sequence, "parked-car-occluded").instance), 0.95);
 }
@@ -97,6 +98,39 @@ TEST(GeneratedScenes, ClustersCarryEvidenceAndSpeed) {
   }
   EXPECT_GE(fast, 1);         // the 15 m/s cars
   EXPECT_GE(stationary, 20);  // parked cars, poles, trees
+}
+
+TEST(GeneratedScenes, PedestriansAreTrackedAsSlowMovers) {
+  const Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1);
+  for (const char* name : {"pedestrian-sidewalk", "pedestrian-crossing"}) {
+    const std::uint32_t instance = objectNamed(s.sequence, name).instance;
+    EXPECT_LE(keptShare(s, instance), 0.1) << name;
+    // Its cluster in A: the one holding most of its points.
+    std::map<int, int> votes;
+    const auto& truth = s.sequence.frames[0].labels;
+    for (std::size_t i = 0; i < truth.size(); ++i)
+      if ((truth[i] >> 16) == instance && s.result.a.cluster[i] >= 0) ++votes[s.result.a.cluster[i]];
+    ASSERT_FALSE(votes.empty()) << name;
+    const int id = std::max_element(votes.begin(), votes.end(), [](auto& x, auto& y) {
+                     return x.second < y.second;
+                   })->first;
+    const auto& c = *std::find_if(s.result.clusters.begin(), s.result.clusters.end(),
+                                  [&](const Cluster& k) { return k.id == id; });
+    EXPECT_EQ(c.motion, MotionClass::SlowMoving) << name << ": " << c.reason;
+    EXPECT_NEAR(c.speed, 1.35, 0.4) << name;  // they walk at 1.4 and 1.3 m/s
+  }
+}
+
+TEST(GeneratedScenes, AnOffTransformIsWarnedAbout) {
+  Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1);
+  EXPECT_LT(s.result.tracked_shift_median, 0.03);
+  for (const auto& w : s.result.warnings) EXPECT_EQ(w.find("looks off"), std::string::npos) << w;
+  // 30 cm of error in the B-to-A transform: every static cluster appears to move by it.
+  s.pair.b_to_a(0, 3) += 0.3;
+  const PipelineResult off = runPipeline(s.pair, {});
+  EXPECT_NEAR(off.tracked_shift_median, 0.3, 0.1);
+  EXPECT_TRUE(std::any_of(off.warnings.begin(), off.warnings.end(),
+                          [](const std::string& w) { return w.find("looks off") != std::string::npos; }));
 }
 
 TEST(KittiAccuracy, Pair01WithPosesKeepsEveryParkedCar) {

@@ -47,7 +47,7 @@ struct ChangeParams {
   // Cluster tracking between the frames.
   double max_speed = 40.0;       // m/s, farther clusters are not the same object, [0, 200]
   double default_gap = 0.1;      // s, time between the frames when they carry no timestamps, [0.001, 10]
-  int min_track_points = 40;     // points, smaller clusters are not tracked, [1, 1e7]
+  int min_track_points = 20;     // points, smaller clusters are not tracked, [1, 1e7]
   double max_track_extent = 15;  // m, larger clusters (facades) are not tracked, [0, 1000]
   double min_track_thickness =
       0.1;  // m, flatter clusters (spread across their main axis) are not tracked, [0, 10]
@@ -65,8 +65,11 @@ struct DecisionParams {
   // Motion cue: a tracked cluster that moved is dynamic even when its surface slides along
   // itself (a long truck passing) and so leaves little space vacated.
   bool motion_cue = true;
-  double moving_speed = 3.0;        // m/s, registered speed from which a cluster moves, [0, 100]
-  double min_motion_inliers = 0.6;  // share of points aligned by the registration, [0, 1]
+  double moving_speed = 0.8;  // m/s, registered speed from which a cluster moves, [0, 100]
+  // ...and its shift must be this many times the median shift of all tracked clusters, which is
+  // what an error of the B-to-A transform makes static ones appear to move, [0, 100].
+  double motion_noise_factor = 3.0;
+  double min_motion_inliers = 0.85; // share of points aligned by the registration, [0, 1]
   // A removed cluster takes along the ground points inside its footprint that stand this high
   // above the plane (wheels, underside) and the noise points within the cluster tolerance.
   bool grow_objects = true;

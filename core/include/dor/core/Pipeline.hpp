@@ -72,6 +72,8 @@ struct PipelineResult {
   std::vector<std::string> warnings;
   Eigen::Matrix4d b_to_a = Eigen::Matrix4d::Identity();
   Cloud::Ptr b_in_a;  // every point of B, motion-compensated into A's frame, original order
+  // m, median shift of the clusters tracked between the frames: near zero when B-to-A is right.
+  double tracked_shift_median = 0;
 
   std::size_t count(const FrameLabels& f, PointLabel label) const;
   // The static scene of A (every non-dynamic point, noise unless keep_noise is off) and the rest.
