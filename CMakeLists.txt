@@ -21,6 +21,7 @@ set(DOR_WARNINGS -Wall -Wextra)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search octree filters sample_consensus segmentation registration features)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(nanoflann REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -10,12 +10,11 @@ add_library(dor_core STATIC
   src/Inputs.cpp
   src/Evaluation.cpp
   src/FastStages.cpp
+  src/EgoMotion.cpp
+  src/PointIndex.cpp
 )
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/EgoMotion.cpp)
-  target_sources(dor_core PRIVATE src/EgoMotion.cpp)
-endif()
 target_include_directories(dor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(dor_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_compile_definitions(dor_core PUBLIC ${PCL_DEFINITIONS})
 target_compile_options(dor_core PRIVATE ${DOR_WARNINGS})
-target_link_libraries(dor_core PUBLIC Eigen3::Eigen ${PCL_LIBRARIES} nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(dor_core PUBLIC Eigen3::Eigen ${PCL_LIBRARIES} nlohmann_json::nlohmann_json nanoflann::nanoflann Threads::Threads)

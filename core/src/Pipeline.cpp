@@ -12,9 +12,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include <pcl/search/kdtree.h>
-
 #include "dor/core/FastStages.hpp"
+#include "dor/core/PointIndex.hpp"
 #include "dor/core/Stages.hpp"
 
 namespace dor {
@@ -185,25 +184,19 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
   self.faceNormal.assign(self.clusters.size(), Eigen::Vector2f::Zero());
   // Which cluster of the other frame holds the points right where this cluster's points are.
   Indices clustered;
-  std::vector<int> clusterOf;
+  for (const auto& c : other.clusters) clustered.insert(clustered.end(), c.begin(), c.end());
+  const PointIndex index(*other.cloud, clustered);
+  std::vector<int> clusterOf(other.cloud->size(), -1);
   for (std::size_t j = 0; j < other.clusters.size(); ++j)
-    for (int i : other.clusters[j]) clustered.push_back(i), clusterOf.push_back(static_cast<int>(j));
-  pcl::search::KdTree<Point> tree(false);
-  if (!clustered.empty())
-    tree.setInputCloud(other.cloud, std::make_shared<pcl::Indices>(clustered.begin(), clustered.end()));
-  std::vector<int> position(other.cloud->size(), -1);
-  for (std::size_t n = 0; n < clustered.size(); ++n)
-    position[static_cast<std::size_t>(clustered[n])] = static_cast<int>(n);
-  const float tolerance2 = static_cast<float>(params.match_tolerance * params.match_tolerance);
-  pcl::Indices nearest(1);
-  std::vector<float> distance2(1);
+    for (int i : other.clusters[j]) clusterOf[static_cast<std::size_t>(i)] = static_cast<int>(j);
+  const auto tolerance = static_cast<float>(params.match_tolerance);
   auto inPlacePartner = [&](const Indices& members) {
     std::map<int, int> votes;
-    for (int i : members)
-      if (!clustered.empty() &&
-          tree.nearestKSearch((*self.cloud)[static_cast<std::size_t>(i)], 1, nearest, distance2) > 0 &&
-          distance2[0] <= tolerance2)
-        ++votes[clusterOf[static_cast<std::size_t>(position[static_cast<std::size_t>(nearest[0])])]];
+    for (int i : members) {
+      const PointIndex::Neighbour n =
+          index.nearestWithin((*self.cloud)[static_cast<std::size_t>(i)].getVector3fMap(), tolerance);
+      if (n.index >= 0) ++votes[clusterOf[static_cast<std::size_t>(n.index)]];
+    }
     int best = -1, bestVotes = 0;
     for (const auto& [j, n] : votes)
       if (n > bestVotes) best = j, bestVotes = n;
@@ -516,12 +509,14 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         // so most of it cannot still be matched.
         const double matchedShare =
             static_cast<double>(c.judged - c.displaced) / static_cast<double>(members.size());
+        // A shift below the spacing of the sensor's samples at that range is not measurable.
+        const double sampleSpacing = c.range * params.change.image_azimuth_deg * M_PI / 180;
         const bool faceLeft = normal.isZero() || observableShift <= params.change.match_tolerance ||
                               matchedShare <= 1 - d.displaced_share;
-        const bool trackedMoving = d.motion_cue && mutualPartner(fs, other, k) &&
-                                   motion.inlier_share >= d.min_motion_inliers &&
-                                   observableSpeed >= d.moving_speed &&
-                                   observableShift >= d.motion_noise_factor * poseNoise && faceLeft;
+        const bool trackedMoving =
+            d.motion_cue && mutualPartner(fs, other, k) && motion.inlier_share >= d.min_motion_inliers &&
+            observableSpeed >= d.moving_speed &&
+            observableShift >= std::max(d.motion_noise_factor * poseNoise, sampleSpacing) && faceLeft;
         if (static_cast<int>(members.size()) < d.min_cluster_points) {
           c.reason = "too small to judge";
         } else if (trackedMoving) {

@@ -1,10 +1,13 @@
 #include "dor/core/Stages.hpp"
 
+#include "dor/core/PointIndex.hpp"
+
 #include <pcl/common/transforms.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/octree/octree_search.h>
 #include <pcl/sample_consensus/method_types.h>
 #include <pcl/sample_consensus/model_types.h>
+#include <pcl/sample_consensus/sac_model_plane.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
@@ -68,16 +71,38 @@ GroundResult removeGround(const Cloud& cloud, const Indices& indices, const Grou
   std::vector<char> isGround(cloud.size(), 0);
   for (int plane = 0; plane < params.max_planes; ++plane) {
     if (result.rest.size() < static_cast<std::size_t>(params.min_plane_points)) break;
-    seg.setIndices(std::make_shared<pcl::Indices>(result.rest.begin(), result.rest.end()));
-    pcl::PointIndices inliers;
+    // RANSAC finds the plane on an even sample; every point is then tested against it and the
+    // plane refitted to all its inliers. Scoring hypotheses on every point would cost ~10x more
+    // for the same plane.
+    constexpr std::size_t kSample = 20000;
+    const std::size_t stride = std::max<std::size_t>(1, result.rest.size() / kSample);
+    auto sample = std::make_shared<pcl::Indices>();
+    for (std::size_t k = 0; k < result.rest.size(); k += stride) sample->push_back(result.rest[k]);
+    seg.setIndices(sample);
+    pcl::PointIndices sampleInliers;
     pcl::ModelCoefficients coefficients;
-    seg.segment(inliers, coefficients);
-    if (inliers.indices.size() < static_cast<std::size_t>(params.min_plane_points)) break;
-    result.planes.emplace_back(coefficients.values[0], coefficients.values[1], coefficients.values[2],
-                               coefficients.values[3]);
-    for (int i : inliers.indices) isGround[static_cast<std::size_t>(i)] = 1;
+    seg.segment(sampleInliers, coefficients);
+    if (coefficients.values.size() != 4) break;
+    Eigen::Vector4f model(coefficients.values[0], coefficients.values[1], coefficients.values[2],
+                          coefficients.values[3]);
+    pcl::SampleConsensusModelPlane<Point> planeModel(shared, false);
+    auto inliers = std::make_shared<pcl::Indices>();
+    for (int pass = 0; pass < 2; ++pass) {
+      inliers->clear();
+      for (int i : result.rest)
+        if (std::abs(model.head<3>().dot(cloud[static_cast<std::size_t>(i)].getVector3fMap()) + model[3]) <=
+            params.distance_threshold)
+          inliers->push_back(i);
+      if (pass == 1 || inliers->size() < 3) break;
+      Eigen::VectorXf refined;
+      planeModel.optimizeModelCoefficients(*inliers, model, refined);
+      model = refined.head<4>();
+    }
+    if (inliers->size() < static_cast<std::size_t>(params.min_plane_points)) break;
+    result.planes.push_back(model);
+    for (int i : *inliers) isGround[static_cast<std::size_t>(i)] = 1;
     Indices rest;
-    rest.reserve(result.rest.size() - inliers.indices.size());
+    rest.reserve(result.rest.size() - inliers->size());
     for (int i : result.rest) (isGround[static_cast<std::size_t>(i)] ? result.ground : rest).push_back(i);
     result.rest.swap(rest);
   }
@@ -156,25 +181,22 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
   Indices sample;
   const std::size_t stride = std::max<std::size_t>(1, from.size() / kSample);
   for (std::size_t k = 0; k < from.size(); k += stride) sample.push_back(from[k]);
-  pcl::search::KdTree<Point> tree(false);
-  tree.setInputCloud(toCloud.makeShared(), std::make_shared<pcl::Indices>(to.begin(), to.end()));
+  const PointIndex target(toCloud, to);
   auto centroid = [](const Cloud& c, const Indices& idx) {
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
     for (int i : idx) sum += c[static_cast<std::size_t>(i)].getVector3fMap();
     return Eigen::Vector3f(sum / static_cast<float>(idx.size()));
   };
-  pcl::Indices nearest(1);
-  std::vector<float> d2(1);
   auto align = [&](Eigen::Vector3f t) {
     for (int iteration = 0; iteration < 15; ++iteration) {
       const float gate = iteration < 5 ? 1.0f : 0.4f;
       Eigen::Vector3f shift = Eigen::Vector3f::Zero();
       int used = 0;
       for (int i : sample) {
-        Point p = fromCloud[static_cast<std::size_t>(i)];
-        p.getVector3fMap() += t;
-        if (tree.nearestKSearch(p, 1, nearest, d2) < 1 || d2[0] > gate * gate) continue;
-        shift += toCloud[static_cast<std::size_t>(nearest[0])].getVector3fMap() - p.getVector3fMap();
+        const Eigen::Vector3f p = fromCloud[static_cast<std::size_t>(i)].getVector3fMap() + t;
+        const PointIndex::Neighbour n = target.nearestWithin(p, gate);
+        if (n.index < 0) continue;
+        shift += toCloud[static_cast<std::size_t>(n.index)].getVector3fMap() - p;
         ++used;
       }
       if (used == 0) break;
@@ -190,10 +212,10 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
     double sum = 0;
     int inliers = 0;
     for (int i : sample) {
-      Point p = fromCloud[static_cast<std::size_t>(i)];
-      p.getVector3fMap() += t;
-      if (tree.nearestKSearch(p, 1, nearest, d2) < 1 || d2[0] > inlierDistance * inlierDistance) continue;
-      sum += d2[0];
+      const PointIndex::Neighbour n =
+          target.nearestWithin(fromCloud[static_cast<std::size_t>(i)].getVector3fMap() + t, inlierDistance);
+      if (n.index < 0) continue;
+      sum += n.distance2;
       ++inliers;
     }
     m.inlier_share = static_cast<double>(inliers) / static_cast<double>(sample.size());
@@ -256,15 +278,10 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
                                        const Eigen::Vector3f& queryOrigin,
                                        const Eigen::Vector3f& referenceOrigin) {
   std::vector<Evidence> result(query.size(), Evidence::Unobserved);
-  pcl::search::KdTree<Point> tree(false);
-  if (!referenceIndices.empty())
-    tree.setInputCloud(reference.makeShared(),
-                       std::make_shared<pcl::Indices>(referenceIndices.begin(), referenceIndices.end()));
+  const PointIndex index(reference, referenceIndices);
   const RangeImage image(reference, referenceIndices, referenceOrigin, params.image_azimuth_deg,
                          params.image_elevation_deg);
-  const float tolerance2 = static_cast<float>(params.match_tolerance * params.match_tolerance);
-  pcl::Indices nearest(1);
-  std::vector<float> distance2(1);
+  const auto tolerance = static_cast<float>(params.match_tolerance);
   for (std::size_t q = 0; q < query.size(); ++q) {
     const auto& p = cloud[static_cast<std::size_t>(query[q])];
     if (outsideJudgedRange(p, queryOrigin, params)) {
@@ -272,7 +289,7 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
       continue;
     }
     if (referenceIndices.empty()) continue;
-    if (tree.nearestKSearch(p, 1, nearest, distance2) > 0 && distance2[0] <= tolerance2) {
+    if (index.nearestWithin(p.getVector3fMap(), tolerance).index >= 0) {
       result[q] = Evidence::Matched;
       continue;
     }

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <vector>
+
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <Eigen/Core>
@@ -11,6 +13,7 @@ namespace dor {
 
 using Point = pcl::PointXYZI;
 using Cloud = pcl::PointCloud<Point>;
+using Indices = std::vector<int>;  // point indices into a cloud
 
 // One LiDAR frame as read from disk. Points keep the file's order (labels are indexed by it),
 // non-finite points included; the pipeline skips those itself.

@@ -10,8 +10,6 @@
 // The pipeline's stages as free functions. Index lists refer to points of the cloud passed in.
 namespace dor {
 
-using Indices = std::vector<int>;
-
 Cloud::Ptr transformCloud(const Cloud& cloud, const Eigen::Matrix4d& transform);
 Indices finiteIndices(const Cloud& cloud);
 
