@@ -123,7 +123,12 @@ int firstChangedStage(const PipelineParams& before, const PipelineParams& after)
   if (a["outliers"] != b["outliers"]) return 1;
   if (a["ground"] != b["ground"]) return 2;
   if (a["cluster"] != b["cluster"]) return 3;
-  if (a["change"] != b["change"]) return 4;
+  // The octree's leaf size matters only to the paper's octree mode.
+  auto relevant = [](nlohmann::json change) {
+    if (change["visibility"].get<bool>()) change.erase("octree_resolution"), change.erase("neighbour_voxels");
+    return change;
+  };
+  if (relevant(a["change"]) != relevant(b["change"])) return 4;
   if (a != b) return 5;
   return static_cast<int>(IncrementalPipeline::kStages.size());
 }

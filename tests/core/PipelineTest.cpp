@@ -112,8 +112,18 @@ TEST(Pipeline, IncrementalRunRecomputesOnlyDownstreamStages) {
   const auto first = pipeline.run(p);
   EXPECT_EQ(pipeline.lastRecomputed().size(), IncrementalPipeline::kStages.size());
 
+  // The octree leaf size is not used with visibility on, so only the decision is redone.
   p.change.octree_resolution = 0.4;
-  const auto second = pipeline.run(p);
+  pipeline.run(p);
+  EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"decision"}));
+  p.change.match_tolerance = 0.25;
+  pipeline.run(p);
+  EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
+  p.change.visibility = false;
+  pipeline.run(p);
+  EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
+  p.change.octree_resolution = 0.3;
+  pipeline.run(p);
   EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
   p.decision.displaced_share = 0.99;
   pipeline.run(p);

@@ -35,7 +35,7 @@ TEST(LiveRunner, RecomputesOnlyTheStagesDownstreamOfAChange) {
   EXPECT_EQ(c.outputs[0].recomputed.front(), "motion");
   EXPECT_FALSE(runner.busy());
 
-  p.change.octree_resolution = 0.4;
+  p.change.match_tolerance = 0.25;
   runner.request(p);
   ASSERT_TRUE(test::waitUntil([&] { return c.outputs.size() == 2; }));
   EXPECT_EQ(c.outputs[1].recomputed, (std::vector<std::string>{"change", "decision"}));

@@ -8,6 +8,7 @@
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileInfo>
+#include <QLabel>
 #include <QMessageBox>
 #include <QSignalSpy>
 #include <QSlider>
@@ -17,6 +18,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "TestPairs.hpp"
 #include "TestUtil.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/PointCloudIO.hpp"
@@ -128,10 +130,15 @@ TEST_F(Window, ASliderMoveReRunsTheDecisionAndRepaintsTheRemovedView) {
 TEST_F(Window, AnOctreeChangeReRunsOnlyChangeDetectionAndDecision) {
   auto* spin = window_->paramPanel()->spinBox("change.octree_resolution");
   ASSERT_NE(spin, nullptr);
+  // With visibility on, the octree is not used: nothing but the decision is redone.
+  ASSERT_TRUE(window_->params().change.visibility);
   ASSERT_TRUE(rerun([&] { spin->setValue(0.4); }));
-  EXPECT_EQ(window_->lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
+  EXPECT_EQ(window_->lastRecomputed(), (std::vector<std::string>{"decision"}));
+  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("change.visibility", 0); }));
   ASSERT_TRUE(rerun([&] { spin->setValue(0.3); }));
   EXPECT_EQ(window_->lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
+  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("change.visibility", 1); }));
+  EXPECT_TRUE(window_->params().change.visibility);
 }
 
 TEST_F(Window, FlippingAClusterChangesTheExportAndUndoRestoresIt) {
@@ -401,4 +408,33 @@ TEST(WindowSettings, PersistBetweenRuns) {
   second.setColourMode(ColourMode::Height);
   second.setPointSize(2);
   second.close();
+}
+
+TEST(WindowWarnings, AnOffTransformStaysWarnedAboutInTheStatusBar) {
+  if (!test::haveDisplay()) GTEST_SKIP() << "needs an X display: run under xvfb-run";
+  const auto right = test::smallStreetPair();
+  if (!right) GTEST_SKIP() << "built without the scene generator";
+  auto off = std::make_shared<dor::FramePair>(*right);
+  off->b_to_a(0, 3) += 0.3;  // 30 cm of error in the ego motion
+  MainWindow window;
+  window.resize(1000, 700);
+  window.show();
+  auto showPair = [&](std::shared_ptr<const dor::FramePair> pair, const QString& name) {
+    QSignalSpy shown(&window, &MainWindow::resultShown);
+    window.setPair(std::move(pair), name);
+    return test::waitUntil([&] { return shown.count() > 0 && !window.busy(); }, 120000);
+  };
+  auto* label = window.findChild<QLabel*>("warningLabel");
+  ASSERT_NE(label, nullptr);
+
+  ASSERT_TRUE(showPair(off, "off by 30 cm"));
+  EXPECT_TRUE(window.warnings().join("\n").contains("looks off"))
+      << window.warnings().join("\n").toStdString();
+  EXPECT_TRUE(label->isVisible());
+  EXPECT_TRUE(label->toolTip().contains("looks off"));
+
+  ASSERT_TRUE(showPair(right, "right transform"));
+  EXPECT_FALSE(window.warnings().join("\n").contains("looks off"));
+  EXPECT_EQ(label->isVisible(), !window.warnings().isEmpty());
+  window.close();
 }

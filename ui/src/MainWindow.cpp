@@ -142,6 +142,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), undo_(new QUndoSt
   stageLabel_->hide();
   timesLabel_ = new QLabel(this);
   timesLabel_->setToolTip("Per-stage times of the last run (ms); * marks the stages it recomputed");
+  // Warnings stay in view while they hold: a bad B-to-A transform is the first cause of false
+  // removals, and a message that times out is easily missed.
+  warningLabel_ = new QLabel(this);
+  warningLabel_->setObjectName("warningLabel");
+  warningLabel_->setStyleSheet("QLabel { color: #c05000; font-weight: bold; }");
+  warningLabel_->hide();
+  statusBar()->addPermanentWidget(warningLabel_);
   statusBar()->addPermanentWidget(stageLabel_);
   statusBar()->addPermanentWidget(busyBar_);
   statusBar()->addPermanentWidget(timesLabel_);
@@ -503,7 +510,6 @@ void MainWindow::setPair(std::shared_ptr<const dor::FramePair> pair, const QStri
     cameraPlaced_ = true;
   }
   updateViews();
-  for (const auto& w : pair_->warnings) note("warning: " + QString::fromStdString(w));
   note(QString("opened %1: A %2 points, B %3 points")
            .arg(description)
            .arg(pair_->a.size())
@@ -660,8 +666,7 @@ void MainWindow::onRunFinished(const RunOutput& output) {
   if (dropped) note(QString("%1 hand decision(s) dropped: their clusters changed").arg(dropped));
   highlight_ = highlightKey_ ? idOf(*highlightKey_) : -1;
   if (highlight_ < 0) highlightKey_.reset();
-  for (const auto& w : base_->warnings)
-    statusBar()->showMessage("warning: " + QString::fromStdString(w), 5000);
+  updateWarnings();
   rebuildShown();
   updateStageTimes();
   updateViews();
@@ -1077,6 +1082,23 @@ void MainWindow::rebuildRecentMenu() {
 
 // ---------------------------------------------------------------------------------------------
 // Messages and settings
+
+QStringList MainWindow::warnings() const {
+  QStringList list;
+  if (base_)
+    for (const auto& w : base_->warnings) list << QString::fromStdString(w);
+  return list;
+}
+
+void MainWindow::updateWarnings() {
+  const QStringList list = warnings();
+  for (const QString& w : list)
+    if (!shownWarnings_.contains(w)) note("warning: " + w);
+  shownWarnings_ = list;
+  warningLabel_->setVisible(!list.isEmpty());
+  warningLabel_->setText(list.size() == 1 ? "1 warning" : QString("%1 warnings").arg(list.size()));
+  warningLabel_->setToolTip(list.join("\n"));
+}
 
 void MainWindow::note(const QString& message) {
   statusBar()->showMessage(message, 6000);

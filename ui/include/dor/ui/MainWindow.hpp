@@ -79,6 +79,7 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<const dor::FramePair> pair() const { return pair_; }
   const std::vector<std::string>& lastRecomputed() const { return recomputed_; }
   bool busy() const;
+  QStringList warnings() const;  // of the shown result: its input and its pipeline run
   void selectCluster(int id);
   int selectedCluster() const { return highlight_; }
   void flipCluster(int id);  // undoable
@@ -146,6 +147,7 @@ class MainWindow : public QMainWindow {
   void openSequenceAt(const QString& dir, std::size_t indexA, bool keepCamera);
   void onRunFinished(const RunOutput& output);
   void rebuildShown();
+  void updateWarnings();
   void refreshClusterTable();
   void updateViews();
   void renderViews(const std::vector<int>& which);
@@ -181,6 +183,8 @@ class MainWindow : public QMainWindow {
   QUndoStack* undo_ = nullptr;
   QProgressBar* busyBar_ = nullptr;
   QLabel* stageLabel_ = nullptr;
+  QLabel* warningLabel_ = nullptr;
+  QStringList shownWarnings_;
   QLabel* timesLabel_ = nullptr;
   QLabel* sequenceLabel_ = nullptr;
   QSpinBox* gapSpin_ = nullptr;
