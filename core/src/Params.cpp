@@ -41,6 +41,7 @@ void visitParams(Params& p, Visitor&& v) {
   v("change", "min_track_points", p.change.min_track_points, 1, 1e7, "points");
   v("change", "max_track_extent", p.change.max_track_extent, 0, 1000, "m");
   v("change", "min_track_thickness", p.change.min_track_thickness, 0, 10, "m");
+  v("change", "min_face_length", p.change.min_face_length, 0, 100, "m");
   v("decision", "displaced_share", p.decision.displaced_share, 0, 1, "");
   v("decision", "min_cluster_points", p.decision.min_cluster_points, 1, 1e7, "points");
   v("decision", "min_observed_share", p.decision.min_observed_share, 0, 1, "");

@@ -85,10 +85,13 @@ struct FrameStages {
   std::vector<Evidence> evidence;     // per point of `ground.rest`, by position
   std::vector<int> partner;           // per cluster: the other frame's cluster it matches, or -1
   std::vector<ClusterMotion> motion;  // per cluster: its translation onto that partner
-  // Per cluster, the horizontal directions in which that translation is evidence of motion: a
-  // flat cluster (one face of a wall or a car) slides along itself, so only its motion across
-  // the face counts. Unit normal of the face, or zero when the cluster is thick enough for all.
+  // Per cluster, how much of that translation is evidence of motion. A thin cluster that is long
+  // (a face of a wall or a car) slides along itself, so only its motion across the face counts;
+  // a short one (a cyclist from the side) has ends that pin it, but less sharply than a thick
+  // object, so along itself it must move more than the match tolerance. Unit normal of a thin
+  // cluster, zero for a thick one.
   std::vector<Eigen::Vector2f> faceNormal;
+  std::vector<char> longFace;
 };
 
 struct IncrementalPipeline::State {
@@ -159,6 +162,7 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
   // the direction of that spread.
   struct Shape {
     float spread = -1;
+    float length = 0;  // m, along the main horizontal axis (of a uniform segment as long)
     Eigen::Vector2f minorAxis = Eigen::Vector2f::Zero();
   };
   auto shapeOf = [&](const Cloud& cloud, const Indices& members) -> Shape {
@@ -177,7 +181,8 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
     }
     covariance /= static_cast<float>(members.size());
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f> solver(covariance);
-    return {std::sqrt(std::max(0.f, solver.eigenvalues()(0))), solver.eigenvectors().col(0)};
+    return {std::sqrt(std::max(0.f, solver.eigenvalues()(0))),
+            std::sqrt(12 * std::max(0.f, solver.eigenvalues()(1))), solver.eigenvectors().col(0)};
   };
   std::vector<char> otherTrackable;
   for (const auto& c : other.clusters) otherTrackable.push_back(shapeOf(*other.cloud, c).spread >= 0);
@@ -187,6 +192,7 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
   self.partner.assign(self.clusters.size(), -1);
   self.motion.assign(self.clusters.size(), ClusterMotion{});
   self.faceNormal.assign(self.clusters.size(), Eigen::Vector2f::Zero());
+  self.longFace.assign(self.clusters.size(), 0);
   // Which cluster of the other frame holds the points right where this cluster's points are.
   Indices clustered;
   for (const auto& c : other.clusters) clustered.insert(clustered.end(), c.begin(), c.end());
@@ -210,7 +216,12 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
   for (std::size_t k = 0; k < self.clusters.size(); ++k) {
     const Shape shape = shapeOf(*self.cloud, self.clusters[k]);
     if (shape.spread < 0) continue;
-    if (shape.spread < params.min_track_thickness) self.faceNormal[k] = shape.minorAxis;
+    if (shape.spread < params.min_track_thickness) {
+      self.faceNormal[k] = shape.minorAxis;
+      // A planar one (a fragment of a wall cut off by occlusion) is a face whatever its length.
+      self.longFace[k] =
+          shape.length >= params.min_face_length || shape.spread < params.min_track_thickness / 4;
+    }
     // Mostly still in place: register against what is there (an object sliding along itself,
     // or the same object clustered differently); otherwise the nearest similar cluster.
     self.partner[k] = inPlacePartner(self.clusters[k]);
@@ -506,18 +517,23 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
                      : c.speed < d.fast_speed     ? MotionClass::SlowMoving
                                                   : MotionClass::FastMoving;
         }
+        const Eigen::Vector2f shift = c.displacement.head<2>();
         const Eigen::Vector2f& normal = fs.faceNormal[k];
-        const double observableShift = normal.isZero() ? c.displacement.head<2>().norm()
-                                                       : std::abs(c.displacement.head<2>().dot(normal));
+        const double across = std::abs(shift.dot(normal));
+        const double along =
+            std::sqrt(std::max(0.0, static_cast<double>(shift.squaredNorm()) - across * across));
+        const bool thin = !normal.isZero();
+        const double observableShift =
+            !thin || (!fs.longFace[k] && along > params.change.match_tolerance) ? shift.norm() : across;
         const double observableSpeed = observableShift / gap;
         // A face that moved across itself by more than the match tolerance left its old place,
         // so most of it cannot still be matched.
         const double matchedShare =
             static_cast<double>(c.judged - c.displaced) / static_cast<double>(members.size());
+        const bool faceLeft = !fs.longFace[k] || across <= params.change.match_tolerance ||
+                              matchedShare <= 1 - d.displaced_share;
         // A shift below the spacing of the sensor's samples at that range is not measurable.
         const double sampleSpacing = c.range * params.change.image_azimuth_deg * M_PI / 180;
-        const bool faceLeft = normal.isZero() || observableShift <= params.change.match_tolerance ||
-                              matchedShare <= 1 - d.displaced_share;
         const bool trackedMoving =
             d.motion_cue && mutualPartner(fs, other, k) && motion.inlier_share >= d.min_motion_inliers &&
             observableSpeed >= d.moving_speed &&
@@ -527,8 +543,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         } else if (trackedMoving) {
           c.dynamic = true;
           c.reason = "tracked moving at " + std::to_string(observableSpeed).substr(0, 4) + " m/s" +
-                     (normal.isZero() ? "" : " across its face") + " (" + percent(motion.inlier_share) +
-                     " of points aligned)";
+                     (observableShift < shift.norm() ? " across its face" : "") + " (" +
+                     percent(motion.inlier_share) + " of points aligned)";
         } else if (c.judged == 0 || c.observed_share < d.min_observed_share) {
           c.reason = "not enough observed by the other frame (" + percent(c.observed_share) + " < " +
                      percent(d.min_observed_share) + "; " + std::to_string(c.occluded) + " occluded, " +

@@ -49,8 +49,12 @@ struct ChangeParams {
   double default_gap = 0.1;      // s, time between the frames when they carry no timestamps, [0.001, 10]
   int min_track_points = 20;     // points, smaller clusters are not tracked, [1, 1e7]
   double max_track_extent = 15;  // m, larger clusters (facades) are not tracked, [0, 1000]
-  double min_track_thickness =
-      0.1;  // m, flatter clusters (spread across their main axis) are not tracked, [0, 10]
+  // m, a cluster thinner than this (spread across its main horizontal axis) is a face: only its
+  // motion across itself counts, [0, 10]...
+  double min_track_thickness = 0.1;
+  // m, ...when it is at least this long; a shorter one must move along itself by more than the
+  // match tolerance, [0, 100]
+  double min_face_length = 2.0;
 };
 
 struct DecisionParams {
@@ -69,7 +73,7 @@ struct DecisionParams {
   // ...and its shift must be this many times the median shift of all tracked clusters, which is
   // what an error of the B-to-A transform makes static ones appear to move, [0, 100].
   double motion_noise_factor = 3.0;
-  double min_motion_inliers = 0.85; // share of points aligned by the registration, [0, 1]
+  double min_motion_inliers = 0.85;  // share of points aligned by the registration, [0, 1]
   // A removed cluster takes along the ground points inside its footprint that stand this high
   // above the plane (wheels, underside) and the noise points within the cluster tolerance.
   bool grow_objects = true;
