@@ -236,8 +236,14 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
       self.partner[k] = static_cast<int>(j);
     }
     if (self.partner[k] < 0) continue;
-    self.motion[k] = registerCluster(*self.cloud, self.clusters[k], *other.cloud,
-                                     other.clusters[static_cast<std::size_t>(self.partner[k])]);
+    // Far away the samples are sparse: a point aligns when it is within the spacing of the
+    // scan lines there.
+    const float range = (mine[k] - self.origin).norm();
+    const float inlierDistance =
+        std::max(0.15f, range * static_cast<float>(params.image_elevation_deg * M_PI / 180));
+    self.motion[k] =
+        registerCluster(*self.cloud, self.clusters[k], *other.cloud,
+                        other.clusters[static_cast<std::size_t>(self.partner[k])], inlierDistance);
   }
 }
 
@@ -513,6 +519,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           c.match = otherFirstId + fs.partner[k];
           c.displacement = f == 0 ? motion.translation : Eigen::Vector3f(-motion.translation);
           c.speed = c.displacement.head<2>().norm() / gap;
+          c.aligned_share = motion.inlier_share;
           c.motion = c.speed < d.stationary_speed ? MotionClass::Stationary
                      : c.speed < d.fast_speed     ? MotionClass::SlowMoving
                                                   : MotionClass::FastMoving;
@@ -534,9 +541,13 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
                               matchedShare <= 1 - d.displaced_share;
         // A shift below the spacing of the sensor's samples at that range is not measurable.
         const double sampleSpacing = c.range * params.change.image_azimuth_deg * M_PI / 180;
+        // Moving farther than the match tolerance leaves some observed point vacated; a cluster
+        // mostly observed with none is in place and its registration slid.
+        const bool contradicted = observableShift > params.change.match_tolerance &&
+                                  2 * static_cast<std::size_t>(c.judged) > members.size() && c.displaced == 0;
         const bool trackedMoving =
-            d.motion_cue && mutualPartner(fs, other, k) && motion.inlier_share >= d.min_motion_inliers &&
-            observableSpeed >= d.moving_speed &&
+            !contradicted && d.motion_cue && mutualPartner(fs, other, k) &&
+            motion.inlier_share >= d.min_motion_inliers && observableSpeed >= d.moving_speed &&
             observableShift >= std::max(d.motion_noise_factor * poseNoise, sampleSpacing) && faceLeft;
         if (static_cast<int>(members.size()) < d.min_cluster_points) {
           c.reason = "too small to judge";

@@ -65,6 +65,7 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
                         {"match", c.match},
                         {"displacement", vec(c.displacement)},
                         {"speed", c.speed},
+                        {"aligned_share", c.aligned_share},
                         {"motion", motionClassName(c.motion)},
                         {"decision", c.dynamic ? "dynamic" : "static"},
                         {"reason", c.reason}});

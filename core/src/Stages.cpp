@@ -228,7 +228,12 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
   for (const Eigen::Vector3f& start : {Eigen::Vector3f(Eigen::Vector3f::Zero()),
                                        Eigen::Vector3f(centroid(toCloud, to) - centroid(fromCloud, from))}) {
     const ClusterMotion moved = score(align(start));
-    if (moved.inlier_share > std::max(best.inlier_share, still.inlier_share + minGain)) best = moved;
+    const bool alignsMore = moved.inlier_share > std::max(best.inlier_share, still.inlier_share + minGain);
+    // A slow mover shifts by less than the inlier distance: staying put aligns its points too,
+    // only worse.
+    const bool alignsTighter = moved.inlier_share >= std::max(best.inlier_share, still.inlier_share) &&
+                               moved.rmse < 0.5 * still.rmse;
+    if (alignsMore || alignsTighter) best = moved;
   }
   return best;
 }

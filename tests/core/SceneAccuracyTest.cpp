@@ -26,8 +26,10 @@ struct Scored {
   Evaluation eval;
 };
 
-Scored runScene(sim::SceneConfig::Motion motion, double gap, const PipelineParams& params = {}) {
+Scored runScene(sim::SceneConfig::Motion motion, double gap, const PipelineParams& params = {},
+                std::uint32_t seed = sim::SceneConfig{}.seed) {
   sim::SceneConfig config;
+  config.seed = seed;
   config.motion = motion;
   config.gap = gap;
   Scored s;
@@ -76,6 +78,16 @@ INSTANTIATE_TEST_SUITE_P(StraightAndCurve, GeneratedScenes,
                          ::testing::Combine(::testing::Values(sim::SceneConfig::Motion::Straight,
                                                               sim::SceneConfig::Motion::Curve),
                                             ::testing::Values(0.1, 0.3)));
+
+// The defaults are not tuned to one noise draw: other seeds of the same street score alike.
+TEST(GeneratedScenes, OtherSeedsScoreAlike) {
+  for (std::uint32_t seed : {2u, 3u, 4u})
+    for (auto motion : {sim::SceneConfig::Motion::Straight, sim::SceneConfig::Motion::Curve}) {
+      const Scored s = runScene(motion, 0.1, {}, seed);
+      EXPECT_GE(s.eval.sa, 99.9) << "seed " << seed;
+      EXPECT_GE(s.eval.da, 96.0) << "seed " << seed;
+    }
+}
 
 TEST(GeneratedScenes, VisibilityAndTrackingBeatThePaperFaithfulSetting) {
   PipelineParams paper;

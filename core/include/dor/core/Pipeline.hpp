@@ -49,6 +49,7 @@ struct Cluster {
   int match = -1;                                          // id of that cluster, -1 when none was found
   Eigen::Vector3f displacement = Eigen::Vector3f::Zero();  // m, from t1 to t2, in A's frame
   double speed = 0;                                        // m/s
+  double aligned_share = 0;  // share of its points the registration onto the match aligned, [0, 1]
   MotionClass motion = MotionClass::Unknown;
   bool dynamic = false;
   std::string reason;  // why it was (not) removed, for reports and the GUI

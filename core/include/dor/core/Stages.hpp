@@ -54,7 +54,8 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
 // Translation of one cluster between the frames by trimmed point-to-point ICP, tried from no
 // shift and from the centroid shift. No shift is the null hypothesis: a shift is kept only when
 // it aligns `minGain` more of the points (a wall seen over different lengths slides along
-// itself and must not look moving).
+// itself and must not look moving), or at least as many with under half the residual (a slow
+// mover, whose points mostly stay within `inlierDistance` of where they were).
 struct ClusterMotion {
   Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // m, maps `from` onto `to`
   double inlier_share = 0;  // points of `from` within `inlier_distance` after alignment
