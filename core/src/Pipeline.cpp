@@ -545,9 +545,15 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         // mostly observed with none is in place and its registration slid.
         const bool contradicted = observableShift > params.change.match_tolerance &&
                                   2 * static_cast<std::size_t>(c.judged) > members.size() && c.displaced == 0;
+        // Registered both ways, a real motion comes out the same, reversed; a fit to noise does not.
+        const bool consistent =
+            mutualPartner(fs, other, k) &&
+            (motion.translation + other.motion[static_cast<std::size_t>(fs.partner[k])].translation)
+                    .head<2>()
+                    .norm() <= 0.5 * motion.translation.head<2>().norm();
         const bool trackedMoving =
-            !contradicted && d.motion_cue && mutualPartner(fs, other, k) &&
-            motion.inlier_share >= d.min_motion_inliers && observableSpeed >= d.moving_speed &&
+            !contradicted && d.motion_cue && consistent && motion.inlier_share >= d.min_motion_inliers &&
+            observableSpeed >= d.moving_speed &&
             observableShift >= std::max(d.motion_noise_factor * poseNoise, sampleSpacing) && faceLeft;
         if (static_cast<int>(members.size()) < d.min_cluster_points) {
           c.reason = "too small to judge";

@@ -177,7 +177,7 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
   ClusterMotion best;
   if (from.empty() || to.empty()) return best;
   // An evenly strided sample is enough to register a rigid object and bounds the cost.
-  constexpr std::size_t kSample = 150;
+  constexpr std::size_t kSample = 64;
   Indices sample;
   const std::size_t stride = std::max<std::size_t>(1, from.size() / kSample);
   for (std::size_t k = 0; k < from.size(); k += stride) sample.push_back(from[k]);
