@@ -338,13 +338,15 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
 
   const float minHeight = static_cast<float>(params.decision.object_min_height);
   const auto noise = static_cast<std::uint8_t>(PointLabel::Noise);
+  const auto ground = static_cast<std::uint8_t>(PointLabel::Ground);
   for (std::size_t k = first; k < clusters.size(); ++k) {
     Cluster& c = clusters[k];
     if (!c.dynamic) continue;
     const Shadow shadow(c, *fs.cloud, fs.origin, params.decision, tolerance);
-    const Indices core = c.indices;
-    Indices grown;
+    const Indices& core = c.indices;
+    std::vector<std::pair<int, PointLabel>> taken;
     for (int i : fs.ground.ground) {
+      if (out.labels[static_cast<std::size_t>(i)] != ground) continue;  // another object took it
       const Eigen::Vector3f p = (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap();
       const bool underneath =
           p.x() >= c.min.x() && p.y() >= c.min.y() && p.x() <= c.max.x() && p.y() <= c.max.y();
@@ -352,14 +354,14 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
       float height = INFINITY;
       for (const auto& plane : fs.ground.planes)
         height = std::min(height, std::abs(plane.head<3>().dot(p) + plane[3]));
-      if (height >= minHeight) grown.push_back(i);
+      if (height >= minHeight) taken.emplace_back(i, PointLabel::Ground);
     }
     const Eigen::Vector3f lo = c.min.array() - tolerance, hi = c.max.array() + tolerance;
     for (int i : fs.finite) {
       if (out.labels[static_cast<std::size_t>(i)] != noise) continue;
       const Eigen::Vector3f p = (*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap();
       if (shadow.contains(p)) {
-        grown.push_back(i);
+        taken.emplace_back(i, PointLabel::Noise);
         continue;
       }
       if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
@@ -367,12 +369,15 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
         return ((*fs.cloud)[static_cast<std::size_t>(j)].getVector3fMap() - p).squaredNorm() <=
                tolerance * tolerance;
       });
-      if (beside) grown.push_back(i);
+      if (beside) taken.emplace_back(i, PointLabel::Noise);
     }
-    markDynamic(c, grown, out);
-    c.indices.insert(c.indices.end(), grown.begin(), grown.end());
-    if (!grown.empty())
-      c.reason += "; " + std::to_string(grown.size()) + " ground or stray points taken along";
+    for (const auto& [i, before] : taken) {
+      out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
+      out.cluster[static_cast<std::size_t>(i)] = c.id;
+    }
+    c.taken_along.insert(c.taken_along.end(), taken.begin(), taken.end());
+    if (!taken.empty())
+      c.reason += "; " + std::to_string(taken.size()) + " ground or stray points taken along";
   }
 }
 

@@ -51,6 +51,7 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
     clusters.push_back({{"id", c.id},
                         {"frame", c.frame == 0 ? "A" : "B"},
                         {"size", c.indices.size()},
+                        {"taken_along", c.taken_along.size()},
                         {"centroid", vec(c.centroid)},
                         {"bbox_min", vec(c.min)},
                         {"bbox_max", vec(c.max)},
@@ -107,6 +108,9 @@ void overrideClusterDecision(PipelineResult& result, int clusterId, bool dynamic
     FrameLabels& labels = c.frame == 0 ? result.a : result.b;
     const auto label = static_cast<std::uint8_t>(dynamic ? PointLabel::Dynamic : PointLabel::Static);
     for (int i : c.indices) labels.labels[static_cast<std::size_t>(i)] = label;
+    for (const auto& [i, before] : c.taken_along)
+      labels.labels[static_cast<std::size_t>(i)] =
+          static_cast<std::uint8_t>(dynamic ? PointLabel::Dynamic : before);
     return;
   }
   throw std::out_of_range("no cluster " + std::to_string(clusterId));

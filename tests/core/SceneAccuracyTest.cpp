@@ -11,6 +11,7 @@
 #include "dor/core/Kitti.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/core/Report.hpp"
 #include "dor/sim/Sequence.hpp"
 
 using namespace dor;
@@ -143,6 +144,25 @@ TEST(GeneratedScenes, AnOffTransformIsWarnedAbout) {
   EXPECT_NEAR(off.tracked_shift_median, 0.3, 0.1);
   EXPECT_TRUE(std::any_of(off.warnings.begin(), off.warnings.end(),
                           [](const std::string& w) { return w.find("looks off") != std::string::npos; }));
+}
+
+TEST(GeneratedScenes, AHandKeptObjectGivesItsWheelsBackToTheGround) {
+  Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1);
+  const auto grown = std::find_if(s.result.clusters.begin(), s.result.clusters.end(), [](const Cluster& c) {
+    return c.dynamic && c.frame == 0 &&
+           std::any_of(c.taken_along.begin(), c.taken_along.end(),
+                       [](const auto& t) { return t.second == PointLabel::Ground; });
+  });
+  ASSERT_NE(grown, s.result.clusters.end()) << "no removed object took ground points along";
+  const Cluster c = *grown;
+  overrideClusterDecision(s.result, c.id, false);
+  for (int i : c.indices)
+    EXPECT_EQ(s.result.a.labels[static_cast<std::size_t>(i)], static_cast<std::uint8_t>(PointLabel::Static));
+  for (const auto& [i, before] : c.taken_along)
+    EXPECT_EQ(s.result.a.labels[static_cast<std::size_t>(i)], static_cast<std::uint8_t>(before));
+  overrideClusterDecision(s.result, c.id, true);
+  for (const auto& [i, before] : c.taken_along)
+    EXPECT_EQ(s.result.a.labels[static_cast<std::size_t>(i)], static_cast<std::uint8_t>(PointLabel::Dynamic));
 }
 
 TEST(KittiAccuracy, Pair01WithPosesKeepsEveryParkedCar) {

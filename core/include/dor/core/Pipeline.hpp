@@ -32,9 +32,12 @@ struct FramePair {
 };
 
 struct Cluster {
-  int id = -1;                                         // unique over both frames
-  int frame = 0;                                       // 0: A, 1: B
-  std::vector<int> indices;                            // ORIGINAL point indices in that frame's input
+  int id = -1;               // unique over both frames
+  int frame = 0;             // 0: A, 1: B
+  std::vector<int> indices;  // ORIGINAL point indices in that frame's input
+  // Ground and noise points removed along with it (wheels, stray points), with their label
+  // before; a hand override back to "keep" gives them that label again.
+  std::vector<std::pair<int, PointLabel>> taken_along;
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  // m, in A's frame
   Eigen::Vector3f min = Eigen::Vector3f::Zero(), max = Eigen::Vector3f::Zero();
   float range = 0;  // m, centroid distance from A's sensor origin
