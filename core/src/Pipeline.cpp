@@ -253,17 +253,34 @@ bool mutualPartner(const FrameStages& self, const FrameStages& other, std::size_
   return j >= 0 && other.partner[static_cast<std::size_t>(j)] == static_cast<int>(k);
 }
 
-// Median horizontal shift of the mutually tracked clusters of both frames. Most of a scene stands
-// still, so this is what an error of the B-to-A transform makes static clusters appear to move.
-double trackedShiftMedian(const FrameStages& a, const FrameStages& b) {
-  std::vector<float> shifts;
+// How the static background appears to move between the frames, from the mutually tracked
+// clusters (most of a scene stands still): their median shift from A to B per horizontal axis,
+// which an error of the B-to-A transform makes non-zero, and the median distance of their shifts
+// from it, the noise a real motion must stand out of.
+struct BackgroundMotion {
+  Eigen::Vector2f shift = Eigen::Vector2f::Zero();
+  double spread = 0;
+};
+BackgroundMotion backgroundMotion(const FrameStages& a, const FrameStages& b) {
+  std::vector<Eigen::Vector2f> shifts;
   for (const auto* f : {&a, &b})
     for (std::size_t k = 0; k < f->clusters.size(); ++k)
-      if (mutualPartner(*f, f == &a ? b : a, k)) shifts.push_back(f->motion[k].translation.head<2>().norm());
-  if (shifts.empty()) return 0;
-  std::nth_element(shifts.begin(), shifts.begin() + static_cast<std::ptrdiff_t>(shifts.size() / 2),
-                   shifts.end());
-  return shifts[shifts.size() / 2];
+      if (mutualPartner(*f, f == &a ? b : a, k))
+        shifts.push_back(f->motion[k].translation.head<2>() * (f == &a ? 1.f : -1.f));
+  BackgroundMotion m;
+  if (shifts.empty()) return m;
+  auto median = [](std::vector<float> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<float> values(shifts.size());
+  for (int d = 0; d < 2; ++d) {
+    for (std::size_t i = 0; i < shifts.size(); ++i) values[i] = shifts[i][d];
+    m.shift[d] = median(values);
+  }
+  for (std::size_t i = 0; i < shifts.size(); ++i) values[i] = (shifts[i] - m.shift).norm();
+  m.spread = median(values);
+  return m;
 }
 
 // The space a removed cluster hides from its sensor: its azimuths (widened by `lateral` metres),
@@ -464,8 +481,9 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   const double decisionMs = timed([&] {
     int nextId = 0;
     const double gap = gapSeconds(pair, params.change);
-    const double poseNoise = trackedShiftMedian(A, B);
-    result.tracked_shift_median = poseNoise;
+    const BackgroundMotion background = backgroundMotion(A, B);
+    const bool transformOff = background.shift.norm() > params.change.match_tolerance / 2;
+    result.background_shift = background.shift;
     for (int f = 0; f < 2; ++f) {
       const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
       const FrameStages& other = s.frames[static_cast<std::size_t>(1 - f)];
@@ -523,6 +541,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         if (fs.partner[k] >= 0) {
           c.match = otherFirstId + fs.partner[k];
           c.displacement = f == 0 ? motion.translation : Eigen::Vector3f(-motion.translation);
+          c.displacement.head<2>() -= background.shift;
           c.speed = c.displacement.head<2>().norm() / gap;
           c.aligned_share = motion.inlier_share;
           c.motion = c.speed < d.stationary_speed ? MotionClass::Stationary
@@ -542,13 +561,18 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         // so most of it cannot still be matched.
         const double matchedShare =
             static_cast<double>(c.judged - c.displaced) / static_cast<double>(members.size());
-        const bool faceLeft = !fs.longFace[k] || across <= params.change.match_tolerance ||
-                              matchedShare <= 1 - d.displaced_share;
+        const bool faceLeft =
+            !fs.longFace[k] ||
+            std::abs((shift + background.shift).dot(normal)) <= params.change.match_tolerance ||
+            matchedShare <= 1 - d.displaced_share;
         // A shift below the spacing of the sensor's samples at that range is not measurable.
         const double sampleSpacing = c.range * params.change.image_azimuth_deg * M_PI / 180;
         // Moving farther than the match tolerance leaves some observed point vacated; a cluster
         // mostly observed with none is in place and its registration slid.
-        const bool contradicted = observableShift > params.change.match_tolerance &&
+        // (The evidence was taken through the B-to-A transform, so the shift to test is the
+        // registered one, background included.)
+        const Eigen::Vector2f registeredShift = shift + background.shift;
+        const bool contradicted = registeredShift.norm() > params.change.match_tolerance &&
                                   2 * static_cast<std::size_t>(c.judged) > members.size() && c.displaced == 0;
         // Registered both ways, a real motion comes out the same, reversed; a fit to noise does not.
         const bool consistent =
@@ -556,10 +580,16 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
             (motion.translation + other.motion[static_cast<std::size_t>(fs.partner[k])].translation)
                     .head<2>()
                     .norm() <= 0.5 * motion.translation.head<2>().norm();
-        const bool trackedMoving =
-            !contradicted && d.motion_cue && consistent && motion.inlier_share >= d.min_motion_inliers &&
-            observableSpeed >= d.moving_speed &&
-            observableShift >= std::max(d.motion_noise_factor * poseNoise, sampleSpacing) && faceLeft;
+        // A registration may miss the background's shift (an object sliding along itself), so a
+        // real motion must also stand out of that shift itself.
+        const double minShift = std::max({d.motion_noise_factor * background.spread, sampleSpacing,
+                                          2 * static_cast<double>(background.shift.norm())});
+        const bool registered = consistent && motion.inlier_share >= d.min_motion_inliers;
+        // Shifted as the static background did: what an error of the B-to-A transform does.
+        const bool withBackground = registered && shift.norm() < std::max(d.moving_speed * gap, minShift);
+        const bool trackedMoving = !contradicted && d.motion_cue && registered &&
+                                   observableSpeed >= d.moving_speed && observableShift >= minShift &&
+                                   faceLeft;
         if (static_cast<int>(members.size()) < d.min_cluster_points) {
           c.reason = "too small to judge";
         } else if (trackedMoving) {
@@ -571,6 +601,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           c.reason = "not enough observed by the other frame (" + percent(c.observed_share) + " < " +
                      percent(d.min_observed_share) + "; " + std::to_string(c.occluded) + " occluded, " +
                      std::to_string(c.unobserved) + " unobserved)";
+        } else if (c.displaced_share >= d.displaced_share && transformOff && withBackground) {
+          c.reason =
+              "vacated " + percent(c.displaced_share) +
+              " of observed points, but moved as the static background did (the B-to-A transform's error)";
         } else if (c.displaced_share >= d.displaced_share) {
           c.dynamic = true;
           c.reason = "vacated " + percent(c.displaced_share) +
@@ -599,10 +633,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   result.b_to_a = pair.b_to_a;
   result.b_in_a = B.cloud;
   result.warnings = pair.warnings;
-  if (result.tracked_shift_median > params.change.match_tolerance / 2)
+  if (result.background_shift.norm() > params.change.match_tolerance / 2)  // as transformOff above
     result.warnings.push_back(
         "the clusters tracked between the frames moved by a median " +
-        std::to_string(static_cast<int>(std::lround(100 * result.tracked_shift_median))) +
+        std::to_string(static_cast<int>(std::lround(100 * result.background_shift.norm()))) +
         " cm: the B-to-A transform looks off and static objects may be removed (try --align refine)");
   for (const auto& w : A.ground.warnings) result.warnings.push_back("A: " + w);
   for (const auto& w : B.ground.warnings) result.warnings.push_back("B: " + w);

@@ -73,7 +73,7 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
   }
   report["clusters"] = clusters;
   report["warnings"] = result.warnings;
-  report["tracked_shift_median_m"] = result.tracked_shift_median;
+  report["background_shift_m"] = {result.background_shift.x(), result.background_shift.y()};
   return report;
 }
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
@@ -91,13 +93,13 @@ TEST(Pipeline, RemovesTheMovingBoxKeepsTheParkedOne) {
   EXPECT_TRUE(r.warnings.empty());
 }
 
-TEST(Pipeline, WithoutMotionCompensationTheParkedBoxLooksDisplaced) {
+TEST(Pipeline, WithoutMotionCompensationTheWholeSceneLooksShiftedAndItIsWarned) {
   Scene scene = makeScene();
-  scene.pair.b_to_a = Eigen::Matrix4d::Identity();
+  scene.pair.b_to_a = Eigen::Matrix4d::Identity();  // the ego drove 3 m and turned 5 degrees
   const auto r = runPipeline(scene.pair, PipelineParams{});
-  std::size_t parkedRemoved = 0;
-  for (int i : scene.parkedA) parkedRemoved += r.a.labels[static_cast<std::size_t>(i)] == 3;
-  EXPECT_GT(parkedRemoved, scene.parkedA.size() / 2);
+  EXPECT_GT(r.background_shift.norm(), 1.0);
+  EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(),
+                          [](const std::string& w) { return w.find("looks off") != std::string::npos; }));
 }
 
 TEST(Pipeline, InvalidParametersThrow) {

@@ -49,9 +49,10 @@ struct Cluster {
   double displaced_share = 0;  // displaced / judged
   double observed_share = 0;   // judged / points
   // Motion between the frames, from the centroid of the matching cluster in the other frame.
-  int match = -1;                                          // id of that cluster, -1 when none was found
-  Eigen::Vector3f displacement = Eigen::Vector3f::Zero();  // m, from t1 to t2, in A's frame
-  double speed = 0;                                        // m/s
+  int match = -1;  // id of that cluster, -1 when none was found
+  // m, from t1 to t2, in A's frame, relative to the static background (see background_shift)
+  Eigen::Vector3f displacement = Eigen::Vector3f::Zero();
+  double speed = 0;          // m/s
   double aligned_share = 0;  // share of its points the registration onto the match aligned, [0, 1]
   MotionClass motion = MotionClass::Unknown;
   bool dynamic = false;
@@ -76,8 +77,9 @@ struct PipelineResult {
   std::vector<std::string> warnings;
   Eigen::Matrix4d b_to_a = Eigen::Matrix4d::Identity();
   Cloud::Ptr b_in_a;  // every point of B, motion-compensated into A's frame, original order
-  // m, median shift of the clusters tracked between the frames: near zero when B-to-A is right.
-  double tracked_shift_median = 0;
+  // m, how the static background appears to move from A to B (the median shift of the clusters
+  // tracked between the frames): near zero when B-to-A is right.
+  Eigen::Vector2f background_shift = Eigen::Vector2f::Zero();
 
   std::size_t count(const FrameLabels& f, PointLabel label) const;
   // The static scene of A (every non-dynamic point, noise unless keep_noise is off) and the rest.
