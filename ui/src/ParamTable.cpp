@@ -87,7 +87,7 @@ const std::map<std::string, Entry>& table() {
        {"moving speed", 0, 20, 0.1, 1, false, "Registered speed from which a cluster moves"}},
       {"decision.motion_noise_factor",
        {"motion noise factor", 0, 10, 0.1, 1, false,
-        "Times the median shift of all tracked clusters (the pose error)"}},
+        "Times the spread of the tracked clusters' shifts around the background's"}},
       {"decision.min_motion_inliers",
        {"min motion inliers", 0, 1, 0.01, 2, false, "Share of points aligned by the registration"}},
       {"decision.grow_objects",

@@ -70,8 +70,8 @@ struct DecisionParams {
   // itself (a long truck passing) and so leaves little space vacated.
   bool motion_cue = true;
   double moving_speed = 0.8;  // m/s, registered speed from which a cluster moves, [0, 100]
-  // ...and its shift must be this many times the median shift of all tracked clusters, which is
-  // what an error of the B-to-A transform makes static ones appear to move, [0, 100].
+  // ...and its shift (against the static background's) must be this many times the median
+  // distance of all tracked clusters' shifts from the background's, [0, 100].
   double motion_noise_factor = 3.0;
   double min_motion_inliers = 0.85;  // share of points aligned by the registration, [0, 1]
   // A removed cluster takes along the ground points inside its footprint that stand this high
