@@ -346,6 +346,7 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
       });
       if (!hidden) continue;
       c.dynamic = true;
+      c.part_of = clusters[owner].id;
       c.reason =
           "in the shadow of removed cluster " + std::to_string(clusters[owner].id) + " (" + c.reason + ")";
       markDynamic(c, c.indices, out);

@@ -1,5 +1,6 @@
 #include "dor/core/Report.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -52,6 +53,7 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
                         {"frame", c.frame == 0 ? "A" : "B"},
                         {"size", c.indices.size()},
                         {"taken_along", c.taken_along.size()},
+                        {"part_of", c.part_of},
                         {"centroid", vec(c.centroid)},
                         {"bbox_min", vec(c.min)},
                         {"bbox_max", vec(c.max)},
@@ -101,19 +103,22 @@ void writeRunOutputs(const std::string& dir, const FramePair& pair, const Pipeli
 }
 
 void overrideClusterDecision(PipelineResult& result, int clusterId, bool dynamic) {
+  const auto found = std::find_if(result.clusters.begin(), result.clusters.end(),
+                                  [&](const Cluster& c) { return c.id == clusterId; });
+  if (found == result.clusters.end()) throw std::out_of_range("no cluster " + std::to_string(clusterId));
   for (auto& c : result.clusters) {
-    if (c.id != clusterId) continue;
+    // The parts taken in an object's shadow follow it.
+    if (c.id != clusterId && c.part_of != clusterId) continue;
     c.dynamic = dynamic;
     c.reason = dynamic ? "removed by hand" : "kept by hand";
+    if (c.id != clusterId) c.reason += " with cluster " + std::to_string(clusterId);
     FrameLabels& labels = c.frame == 0 ? result.a : result.b;
     const auto label = static_cast<std::uint8_t>(dynamic ? PointLabel::Dynamic : PointLabel::Static);
     for (int i : c.indices) labels.labels[static_cast<std::size_t>(i)] = label;
     for (const auto& [i, before] : c.taken_along)
       labels.labels[static_cast<std::size_t>(i)] =
           static_cast<std::uint8_t>(dynamic ? PointLabel::Dynamic : before);
-    return;
   }
-  throw std::out_of_range("no cluster " + std::to_string(clusterId));
 }
 
 }  // namespace dor

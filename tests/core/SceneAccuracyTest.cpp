@@ -171,6 +171,21 @@ TEST(GeneratedScenes, AHandKeptObjectGivesItsWheelsBackToTheGround) {
     EXPECT_EQ(s.result.a.labels[static_cast<std::size_t>(i)], static_cast<std::uint8_t>(PointLabel::Dynamic));
 }
 
+TEST(GeneratedScenes, PartsTakenInAShadowFollowTheirObjectsHandDecision) {
+  Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1);
+  const auto part = std::find_if(s.result.clusters.begin(), s.result.clusters.end(),
+                                 [](const Cluster& c) { return c.frame == 0 && c.part_of >= 0; });
+  ASSERT_NE(part, s.result.clusters.end()) << "no cluster was taken in a shadow";
+  const Cluster taken = *part;
+  EXPECT_TRUE(taken.dynamic);
+  overrideClusterDecision(s.result, taken.part_of, false);
+  for (int i : taken.indices)
+    EXPECT_EQ(s.result.a.labels[static_cast<std::size_t>(i)], static_cast<std::uint8_t>(PointLabel::Static));
+  overrideClusterDecision(s.result, taken.part_of, true);
+  for (int i : taken.indices)
+    EXPECT_EQ(s.result.a.labels[static_cast<std::size_t>(i)], static_cast<std::uint8_t>(PointLabel::Dynamic));
+}
+
 TEST(KittiAccuracy, Pair01WithPosesKeepsEveryParkedCar) {
   if (!std::filesystem::exists(kSequence)) GTEST_SKIP() << "no KITTI data at " << kSequence;
   InputSpec spec;

@@ -676,10 +676,15 @@ void MainWindow::onRunFinished(const RunOutput& output) {
 void MainWindow::rebuildShown() {
   if (!base_) return;
   auto shown = std::make_shared<dor::PipelineResult>(*base_);
-  for (const auto& [key, dynamic] : overrides_) {
-    const int id = idOf(key);
-    if (id >= 0) dor::overrideClusterDecision(*shown, id, dynamic);
-  }
+  // A cluster's own hand decision wins over the one its shadow owner passes on: owners first.
+  for (const bool parts : {false, true})
+    for (const auto& [key, dynamic] : overrides_) {
+      const int id = idOf(key);
+      if (id < 0) continue;
+      const auto c = std::find_if(shown->clusters.begin(), shown->clusters.end(),
+                                  [&](const dor::Cluster& k) { return k.id == id; });
+      if ((c->part_of >= 0) == parts) dor::overrideClusterDecision(*shown, id, dynamic);
+    }
   shown_ = shown;
   // The table follows right after the views: the views come first for live tuning.
   if (tableScheduled_) return;

@@ -38,6 +38,7 @@ struct Cluster {
   // Ground and noise points removed along with it (wheels, stray points), with their label
   // before; a hand override back to "keep" gives them that label again.
   std::vector<std::pair<int, PointLabel>> taken_along;
+  int part_of = -1;  // id of the removed cluster whose shadow it was taken in, -1 for none
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();  // m, in A's frame
   Eigen::Vector3f min = Eigen::Vector3f::Zero(), max = Eigen::Vector3f::Zero();
   float range = 0;  // m, centroid distance from A's sensor origin

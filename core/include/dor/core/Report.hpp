@@ -16,7 +16,8 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
 void writeRunOutputs(const std::string& dir, const FramePair& pair, const PipelineResult& result,
                      const PipelineParams& params);
 
-// Flips one cluster's decision by hand (GUI override); its points' labels follow.
+// Flips one cluster's decision by hand (GUI override); its points' labels follow, and so do the
+// clusters taken along in its shadow (Cluster::part_of).
 void overrideClusterDecision(PipelineResult& result, int clusterId, bool dynamic);
 
 }  // namespace dor
