@@ -17,6 +17,10 @@ void InputOptions::addTo(CLI::App& app) {
   app.add_option("--time-b", timeB, "time of frame B (s), for --imu");
   app.add_option("--align", align, "register B to A: auto (when no transform is given), refine, off")
       ->check(CLI::IsMember({"auto", "refine", "off"}));
+  app.add_option("--viewpoint", viewpoint,
+                 "a PCD VIEWPOINT is the sensor's pose in a world frame both files share (pose), or its "
+                 "place in the file's own coordinates, used as the sensor origin (origin)")
+      ->check(CLI::IsMember({"pose", "origin"}));
 }
 
 dor::InputSpec InputOptions::resolve() const {
@@ -26,6 +30,7 @@ dor::InputSpec InputOptions::resolve() const {
   out.align = align == "refine" ? dor::InputSpec::Align::Refine
               : align == "off"  ? dor::InputSpec::Align::Off
                                 : dor::InputSpec::Align::Auto;
+  out.viewpoint = viewpoint == "origin" ? dor::InputSpec::Viewpoint::Origin : dor::InputSpec::Viewpoint::Pose;
   if (!pair.empty()) {
     if (spec.kitti.empty()) throw std::runtime_error("--pair needs --kitti");
     out.index_a = pair[0];

@@ -15,6 +15,7 @@ struct InputOptions {
   std::string paramsFile;
   std::optional<double> timeA, timeB;
   std::string align = "auto";
+  std::string viewpoint = "pose";
 
   void addTo(CLI::App& app);
   // Checks the combination and fills `spec`; throws std::runtime_error on a bad one.

@@ -29,6 +29,12 @@ FramePair loadFramePair(const InputSpec& spec) {
     pair.a = readFrame(spec.a);
     pair.b = readFrame(spec.b);
   }
+  if (spec.viewpoint == InputSpec::Viewpoint::Origin)
+    for (Frame* f : {&pair.a, &pair.b})
+      if (f->viewpoint) {
+        f->sensor_origin = f->viewpoint->topRightCorner<3, 1>().cast<float>();
+        f->viewpoint.reset();
+      }
   if (spec.sensor_origin) pair.a.sensor_origin = pair.b.sensor_origin = *spec.sensor_origin;
 
   if (!spec.pose_b_to_a.empty()) {

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <pcl/io/pcd_io.h>
 
 #include <algorithm>
 
@@ -195,5 +196,37 @@ TEST(Inputs, WithoutTransformRegistrationOrIdentityWithAWarning) {
   spec.sensor_origin = Eigen::Vector3f(1.35f, 0, 1.6f);
   pair = loadFramePair(spec);
   EXPECT_FLOAT_EQ(pair.b.sensor_origin.z(), 1.6f);
+  fs::remove_all(dir);
+}
+
+TEST(Inputs, APcdViewpointIsAWorldPoseOrTheSensorOrigin) {
+  const fs::path dir = fs::temp_directory_path() / "dor_viewpoint_test";
+  fs::create_directories(dir);
+  const Scene scene = makeScene();
+  // Both clouds in a vehicle frame, the LiDAR 1.35 m forward and 1.6 m up.
+  for (const auto& [name, frame] : {std::pair{"a.pcd", &scene.pair.a}, std::pair{"b.pcd", &scene.pair.b}}) {
+    Cloud cloud = *frame->cloud;
+    cloud.sensor_origin_ = Eigen::Vector4f(1.35f, 0, 1.6f, 0);
+    pcl::io::savePCDFileBinary((dir / name).string(), cloud);
+  }
+  InputSpec spec;
+  spec.a = (dir / "a.pcd").string();
+  spec.b = (dir / "b.pcd").string();
+  spec.align = InputSpec::Align::Off;
+  // As world poses, the two equal viewpoints say the sensor did not move.
+  auto pair = loadFramePair(spec);
+  EXPECT_EQ(pair.transform.source, "PCD viewpoints");
+  EXPECT_TRUE(pair.b_to_a.isIdentity(1e-9));
+  EXPECT_TRUE(pair.a.sensor_origin.isZero());
+  // As places in the files' own coordinates, they are the sensor origins.
+  spec.viewpoint = InputSpec::Viewpoint::Origin;
+  pair = loadFramePair(spec);
+  EXPECT_EQ(pair.transform.source, "identity");
+  for (const Frame* f : {&pair.a, &pair.b}) {
+    EXPECT_FLOAT_EQ(f->sensor_origin.x(), 1.35f);
+    EXPECT_FLOAT_EQ(f->sensor_origin.z(), 1.6f);
+  }
+  spec.sensor_origin = Eigen::Vector3f(0, 0, 2);  // the option still wins
+  EXPECT_FLOAT_EQ(loadFramePair(spec).a.sensor_origin.z(), 2.f);
   fs::remove_all(dir);
 }

@@ -19,6 +19,11 @@ struct InputSpec {
   // Registration of B to A: Auto registers when no transform, pose or IMU is given (instead of
   // identity); Refine also refines a given one; Off never registers.
   enum class Align { Auto, Refine, Off } align = Align::Auto;
+  // What a PCD VIEWPOINT means. Pose: the sensor's pose in a world frame both files share, the
+  // points being in sensor coordinates (B-to-A follows from the two). Origin: the sensor's place
+  // in the file's own coordinates (a cloud in a vehicle frame, the LiDAR 1.6 m up and 1.35 m
+  // forward), which becomes that frame's sensor origin; B-to-A then comes from elsewhere.
+  enum class Viewpoint { Pose, Origin } viewpoint = Viewpoint::Pose;
 };
 
 // Reads both frames and works out the B-to-A transform: the pose file, else the sequence's
