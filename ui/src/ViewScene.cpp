@@ -548,7 +548,7 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
     for (const auto& c : result->clusters) {
       if (!c.dynamic) continue;
       boxes.add(c.min, c.max, c.frame == 0 ? colours::kRemoved : colours::kRemovedInB);
-      objects += c.frame == 0;
+      objects += c.frame == 0 && c.part_of < 0;  // a part taken in a shadow is not another object
     }
     title += " - " + std::to_string(objects) + (objects == 1 ? " object, " : " objects, ") +
              thousands(removed) + " points of A";
