@@ -19,6 +19,7 @@ TEST(ParamTable, EveryCoreParameterHasAnEntryInsideItsValidRange) {
     EXPECT_LE(p.max, info.max) << p.key;
     EXPECT_LT(p.min, p.max) << p.key;
     EXPECT_FALSE(p.label.empty()) << p.key;
+    EXPECT_FALSE(p.tooltip.empty()) << p.key << " has no entry of its own";
     EXPECT_EQ(p.validMin, info.min);
     EXPECT_EQ(p.validMax, info.max);
   }

@@ -40,6 +40,8 @@ const std::map<std::string, Entry>& table() {
        {"octree resolution", 0.05, 2.0, 0.01, 2, false, "Leaf size of the change-detection octree"}},
       {"change.neighbour_voxels",
        {"neighbour voxels", 0, 1, 1, 0, false, "A leaf counts as occupied when a neighbour leaf is"}},
+      {"change.min_range",
+       {"min range", 0, 10, 0.1, 1, false, "Nearer points are the vehicle itself and not judged"}},
       {"change.max_range", {"max range", 0, 200, 1, 0, false, "Points beyond are not judged (0: no limit)"}},
       {"change.visibility",
        {"visibility evidence", 0, 1, 1, 0, false,
