@@ -567,7 +567,11 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
             std::abs((shift + background.shift).dot(normal)) <= params.change.match_tolerance ||
             matchedShare <= 1 - d.displaced_share;
         // A shift below the spacing of the sensor's samples at that range is not measurable.
-        const double sampleSpacing = c.range * params.change.image_azimuth_deg * M_PI / 180;
+        // A cluster only a scan line or two tall is a slice whose place on the object changes with
+        // the viewpoint: its shift is not measurable below the spacing of the lines either.
+        const double lineSpacing = c.range * params.change.image_elevation_deg * M_PI / 180;
+        const double sampleSpacing = std::max(c.range * params.change.image_azimuth_deg * M_PI / 180,
+                                              c.max.z() - c.min.z() < 2 * lineSpacing ? lineSpacing : 0.0);
         // Moving farther than the match tolerance leaves some observed point vacated; a cluster
         // mostly observed with none is in place and its registration slid.
         // (The evidence was taken through the B-to-A transform, so the shift to test is the
