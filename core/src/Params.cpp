@@ -188,6 +188,11 @@ const std::vector<ParamInfo>& paramInfos() {
   return infos;
 }
 
+std::vector<std::string> unusedParams(const PipelineParams& params) {
+  if (params.change.visibility) return {"change.octree_resolution", "change.neighbour_voxels"};
+  return {};
+}
+
 double getParam(const PipelineParams& params, const std::string& name) {
   double result = 0;
   bool found = false;

@@ -126,12 +126,13 @@ int firstChangedStage(const PipelineParams& before, const PipelineParams& after)
   if (a["outliers"] != b["outliers"]) return 1;
   if (a["ground"] != b["ground"]) return 2;
   if (a["cluster"] != b["cluster"]) return 3;
-  // The octree's leaf size matters only to the paper's octree mode.
-  auto relevant = [](nlohmann::json change) {
-    if (change["visibility"].get<bool>()) change.erase("octree_resolution"), change.erase("neighbour_voxels");
+  // Keys that affect neither run are not a change.
+  auto relevant = [](nlohmann::json change, const PipelineParams& p) {
+    for (const auto& key : unusedParams(p))
+      if (key.rfind("change.", 0) == 0) change.erase(key.substr(7));
     return change;
   };
-  if (relevant(a["change"]) != relevant(b["change"])) return 4;
+  if (relevant(a["change"], before) != relevant(b["change"], after)) return 4;
   if (a != b) return 5;
   return static_cast<int>(IncrementalPipeline::kStages.size());
 }

@@ -73,6 +73,18 @@ TEST(ParamPanel, SetParamsShowsValuesWithoutEmitting) {
   EXPECT_TRUE(panel.params().outliers.enabled);
 }
 
+TEST(ParamPanel, GreysOutWhatCannotChangeTheResult) {
+  ParamPanel panel;
+  // Visibility evidence on (the default): the octree is not used.
+  EXPECT_FALSE(panel.spinBox("change.octree_resolution")->isEnabled());
+  EXPECT_FALSE(panel.slider("change.octree_resolution")->isEnabled());
+  EXPECT_FALSE(panel.checkBox("change.neighbour_voxels")->isEnabled());
+  EXPECT_TRUE(panel.spinBox("change.match_tolerance")->isEnabled());
+  panel.setValue("change.visibility", 0);
+  EXPECT_TRUE(panel.spinBox("change.octree_resolution")->isEnabled());
+  EXPECT_TRUE(panel.checkBox("change.neighbour_voxels")->isEnabled());
+}
+
 TEST(ParamPanel, MarksTheParametersAProblemNames) {
   ParamPanel panel;
   panel.showProblems({"cluster.max_size (5) is smaller than cluster.min_size (10)"});

@@ -9,6 +9,7 @@
 #include <QSignalBlocker>
 #include <QSlider>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 namespace dor::ui {
@@ -94,12 +95,25 @@ void ParamPanel::changed(Row& row, double value) {
   show(row, value);
   if (value == before) return;
   setParam(params_, row.ui.key, value);
+  greyOutUnused();
   emit paramChanged(QString::fromStdString(row.ui.key), value);
+}
+
+// A control that cannot change the result with the other settings is shown disabled.
+void ParamPanel::greyOutUnused() {
+  const auto unused = dor::unusedParams(params_);
+  for (auto& [key, row] : rows_) {
+    const bool used = std::find(unused.begin(), unused.end(), row.ui.key) == unused.end();
+    for (QWidget* w : {static_cast<QWidget*>(row.slider), static_cast<QWidget*>(row.spin),
+                       static_cast<QWidget*>(row.check)})
+      if (w) w->setEnabled(used);
+  }
 }
 
 void ParamPanel::setParams(const dor::PipelineParams& params) {
   params_ = params;
   for (auto& [key, row] : rows_) show(row, getParam(params_, row.ui.key));
+  greyOutUnused();
   showProblems({});
 }
 

@@ -113,6 +113,9 @@ struct ParamInfo {
 };
 const std::vector<ParamInfo>& paramInfos();
 double getParam(const PipelineParams& params, const std::string& key);
+// Keys ("group.name") that do not affect the result with these parameters: the octree's leaf
+// size and neighbours when visibility evidence is on.
+std::vector<std::string> unusedParams(const PipelineParams& params);
 void setParam(PipelineParams& params, const std::string& key, double value);
 
 }  // namespace dor

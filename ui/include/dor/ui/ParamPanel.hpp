@@ -48,6 +48,7 @@ class ParamPanel : public QWidget {
   };
   void show(Row& row, double value);
   void changed(Row& row, double value);
+  void greyOutUnused();
 
   std::map<QString, Row> rows_;
   dor::PipelineParams params_;
