@@ -333,16 +333,22 @@ void markDynamic(Cluster& c, const Indices& points, FrameLabels& out) {
 void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, const FrameStages& fs,
                          FrameLabels& out, const PipelineParams& params) {
   const float tolerance = static_cast<float>(params.cluster.tolerance);
-  std::vector<std::pair<std::size_t, Shadow>> shadows;
+  std::vector<std::optional<Shadow>> shadows(clusters.size() - first);
+  auto shadowOf = [&](std::size_t k) -> const Shadow& {
+    auto& shadow = shadows[k - first];
+    if (!shadow) shadow.emplace(clusters[k], *fs.cloud, fs.origin, params.decision, tolerance);
+    return *shadow;
+  };
+  std::vector<std::size_t> owners;
   for (std::size_t k = first; k < clusters.size(); ++k)
-    if (clusters[k].dynamic)
-      shadows.emplace_back(k, Shadow(clusters[k], *fs.cloud, fs.origin, params.decision, tolerance));
+    if (clusters[k].dynamic) owners.push_back(k);
   for (std::size_t k = first; k < clusters.size(); ++k) {
     Cluster& c = clusters[k];
     if (c.dynamic) continue;
-    for (const auto& [owner, shadow] : shadows) {
+    for (std::size_t owner : owners) {
       if (clusters[owner].indices.size() <= c.indices.size()) continue;
-      const bool hidden = std::all_of(c.indices.begin(), c.indices.end(), [&, &shadow = shadow](int i) {
+      const Shadow& shadow = shadowOf(owner);
+      const bool hidden = std::all_of(c.indices.begin(), c.indices.end(), [&](int i) {
         return shadow.contains((*fs.cloud)[static_cast<std::size_t>(i)].getVector3fMap());
       });
       if (!hidden) continue;
@@ -361,7 +367,7 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
   for (std::size_t k = first; k < clusters.size(); ++k) {
     Cluster& c = clusters[k];
     if (!c.dynamic) continue;
-    const Shadow shadow(c, *fs.cloud, fs.origin, params.decision, tolerance);
+    const Shadow& shadow = shadowOf(k);
     const Indices& core = c.indices;
     std::vector<std::pair<int, PointLabel>> taken;
     for (int i : fs.ground.ground) {
