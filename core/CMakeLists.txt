@@ -14,7 +14,5 @@ add_library(dor_core STATIC
   src/PointIndex.cpp
 )
 target_include_directories(dor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(dor_core SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
-target_compile_definitions(dor_core PUBLIC ${PCL_DEFINITIONS})
 target_compile_options(dor_core PRIVATE ${DOR_WARNINGS})
-target_link_libraries(dor_core PUBLIC Eigen3::Eigen ${PCL_LIBRARIES} nlohmann_json::nlohmann_json nanoflann::nanoflann Threads::Threads)
+target_link_libraries(dor_core PUBLIC Eigen3::Eigen dor_pcl nlohmann_json::nlohmann_json nanoflann::nanoflann Threads::Threads)
