@@ -7,7 +7,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin=${1:-$root/build}/bin
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-echo '{"change": {"visibility": false}, "decision": {"motion_cue": false, "grow_objects": false}}' > "$work/paper.json"
+echo '{"change": {"visibility": {"enabled": false}}, "decision": {"motion": {"enabled": false}, "growth": {"enabled": false}}}' > "$work/paper.json"
 
 score() {  # name, gt labels, points, run args...
   local name=$1 gt=$2 points=$3

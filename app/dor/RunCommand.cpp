@@ -15,7 +15,7 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--out", *out, "output folder")->required();
   cmd->callback([options, out] {
     const auto params = options->params();
-    const auto pair = dor::loadFramePair(options->resolve());
+    const auto pair = dor::loadFramePair(options->resolve(), params.align);
     const auto result = dor::runPipeline(pair, params);
     dor::writeRunOutputs(*out, pair, result, params);
     for (const auto& w : result.warnings) std::cerr << "dor: warning: " << w << "\n";

@@ -58,7 +58,7 @@ int runHeadless(const HeadlessOptions& options) {
     size = parseSize(options.size);
     preset = parseCamera(options.camera);
     params = options.inputs->params();
-    pair = options.hasInputs ? dor::loadFramePair(options.inputs->resolve()) : makeDemoPair();
+    pair = options.hasInputs ? dor::loadFramePair(options.inputs->resolve(), params.align) : makeDemoPair();
   } catch (const std::exception& e) {
     std::cerr << "dor-gui: error: " << e.what() << "\n";
     return 2;

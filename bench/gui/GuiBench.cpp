@@ -88,9 +88,9 @@ void bench(const std::string& name, std::shared_ptr<const dor::FramePair> pair, 
     const char* key;
     double a, b;
   };
-  for (const Change& change :
-       {Change{"decision.displaced_share", 0.15, 0.9}, Change{"change.match_tolerance", 0.25, 0.3},
-        Change{"ground.distance_threshold", 0.25, 0.2}}) {
+  for (const Change& change : {Change{"decision.evidence.vacated_share", 0.15, 0.9},
+                               Change{"change.visibility.match_tolerance", 0.25, 0.3},
+                               Change{"ground.distance_threshold", 0.25, 0.2}}) {
     Figures f;
     for (int i = 0; i < runs; ++i) {
       const double value = i % 2 == 0 ? change.a : change.b;

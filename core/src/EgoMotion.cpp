@@ -10,7 +10,10 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 #include "dor/core/Stages.hpp"
 
@@ -55,18 +58,6 @@ ImuAt interpolate(const std::vector<ImuSample>& s, double t) {
 // ------------------------------------------------------------------------------- registration
 
 using Points = std::vector<Eigen::Vector3f>;
-
-// Runs body(begin, end, slot) over [0, n) split into `threads` contiguous chunks.
-template <class Body>
-void parallelFor(std::size_t n, int threads, const Body& body) {
-  const std::size_t chunks = std::max<std::size_t>(1, std::min<std::size_t>(threads, n / 256 + 1));
-  if (chunks == 1) return body(std::size_t{0}, n, std::size_t{0});
-  std::vector<std::thread> workers;
-  for (std::size_t c = 1; c < chunks; ++c)
-    workers.emplace_back([&, c] { body(n * c / chunks, n * (c + 1) / chunks, c); });
-  body(0, n / chunks, 0);
-  for (auto& w : workers) w.join();
-}
 
 Points usablePoints(const Cloud& cloud, const std::vector<char>* exclude, const char* name) {
   if (exclude && exclude->size() != cloud.size())
@@ -190,7 +181,7 @@ Points withoutGround(const Points& points, const AlignParams& params, std::vecto
 // plane normal per point from its neighbours within `cell` (zero when there are too few).
 class Target {
  public:
-  Target(const Points& points, double cell, int threads)
+  Target(const Points& points, double cell)
       : inv_(static_cast<float>(1.0 / cell)), cells_(points.size() + 16) {
     std::vector<uint32_t> cellOfPoint(points.size());
     std::vector<uint32_t> counts;
@@ -212,8 +203,8 @@ class Target {
 
     normals_.assign(points_.size(), Eigen::Vector3f::Zero());
     const float radius2 = static_cast<float>(cell * cell);
-    parallelFor(points_.size(), threads, [&](std::size_t first, std::size_t last, std::size_t) {
-      for (std::size_t i = first; i < last; ++i) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points_.size()), [&](const auto& range) {
+      for (std::size_t i = range.begin(); i < range.end(); ++i) {
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
         Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
         int n = 0;
@@ -289,15 +280,14 @@ struct Correspondences {
 };
 
 Correspondences correspond(const Target& target, const Points& source, const Eigen::Matrix4d& T,
-                           double maxDist, double kernel, int threads) {
+                           double maxDist, double kernel) {
   const Eigen::Matrix3f R = T.topLeftCorner<3, 3>().cast<float>();
   const Eigen::Vector3f t = T.topRightCorner<3, 1>().cast<float>();
   const auto maxDist2 = static_cast<float>(maxDist * maxDist);
   const double c2 = kernel * kernel;
-  std::vector<Correspondences> parts(static_cast<std::size_t>(threads));
-  parallelFor(source.size(), threads, [&](std::size_t first, std::size_t last, std::size_t slot) {
-    Correspondences& acc = parts[slot];
-    for (std::size_t i = first; i < last; ++i) {
+  // Fixed chunks summed in a fixed order: the same result on any number of threads.
+  auto sum = [&](const tbb::blocked_range<std::size_t>& range, Correspondences acc) {
+    for (std::size_t i = range.begin(); i < range.end(); ++i) {
       const Eigen::Vector3f p = R * source[i] + t;
       const int j = target.nearest(p, maxDist2);
       if (j < 0) continue;
@@ -315,9 +305,14 @@ Correspondences correspond(const Target& target, const Points& source, const Eig
       acc.sq_residual += r * r;
       ++acc.planar;
     }
-  });
-  Correspondences total;
-  for (const auto& p : parts) total.add(p);
+    return acc;
+  };
+  Correspondences total = tbb::parallel_deterministic_reduce(
+      tbb::blocked_range<std::size_t>(0, source.size(), 1024), Correspondences{}, sum,
+      [](Correspondences x, const Correspondences& y) {
+        x.add(y);
+        return x;
+      });
   total.H = total.H.selfadjointView<Eigen::Upper>();
   return total;
 }
@@ -410,26 +405,6 @@ Eigen::Matrix4d integrateImu(const std::vector<ImuSample>& samples, double timeA
   return T;
 }
 
-std::vector<std::string> AlignParams::validate() const {
-  std::vector<std::string> bad;
-  auto check = [&](bool ok, const std::string& message) {
-    if (!ok) bad.push_back(message);
-  };
-  check(voxel >= 0.05 && voxel <= 10, "voxel must be in [0.05, 10] m");
-  check(levels >= 1 && levels <= 5, "levels must be in [1, 5]");
-  check(max_iterations >= 1 && max_iterations <= 1000, "max_iterations must be in [1, 1000]");
-  check(max_correspondence > 0 && max_correspondence <= 50, "max_correspondence must be in (0, 50] m");
-  check(kernel_share > 0 && kernel_share <= 1, "kernel_share must be in (0, 1]");
-  check(convergence_rotation > 0, "convergence_rotation must be > 0 rad");
-  check(convergence_translation > 0, "convergence_translation must be > 0 m");
-  check(ground_threshold >= 0.01 && ground_threshold <= 2, "ground_threshold must be in [0.01, 2] m");
-  check(ground_max_tilt_deg >= 0 && ground_max_tilt_deg <= 90, "ground_max_tilt_deg must be in [0, 90] deg");
-  check(min_fitness >= 0 && min_fitness <= 1, "min_fitness must be in [0, 1]");
-  check(max_rmse > 0, "max_rmse must be > 0 m");
-  check(threads >= 1 && threads <= 64, "threads must be in [1, 64]");
-  return bad;
-}
-
 AlignmentResult alignFrames(const Cloud& a, const Cloud& b, const Eigen::Matrix4d& initial,
                             const AlignParams& params, const std::vector<char>* excludeA,
                             const std::vector<char>* excludeB) {
@@ -456,13 +431,11 @@ AlignmentResult alignFrames(const Cloud& a, const Cloud& b, const Eigen::Matrix4
     const double scale = std::ldexp(1.0, params.levels - 1 - level);
     const double voxel = params.voxel * scale, maxDist = params.max_correspondence * scale;
     const bool finest = level == params.levels - 1;
-    const Target target(finest ? fineA : voxelDownsample(fineA, voxel), std::max(maxDist, 2.0 * voxel),
-                        params.threads);
+    const Target target(finest ? fineA : voxelDownsample(fineA, voxel), std::max(maxDist, 2.0 * voxel));
     const Points source = finest ? fineB : voxelDownsample(fineB, voxel);
     bool converged = false;
     for (int it = 0; it < params.max_iterations && !converged; ++it) {
-      const Correspondences c =
-          correspond(target, source, T, maxDist, params.kernel_share * maxDist, params.threads);
+      const Correspondences c = correspond(target, source, T, maxDist, params.kernel_share * maxDist);
       ++result.iterations;
       if (c.planar < 6) break;
       const Eigen::Matrix<double, 6, 6> H =
@@ -478,8 +451,7 @@ AlignmentResult alignFrames(const Cloud& a, const Cloud& b, const Eigen::Matrix4
     }
     if (finest) {
       result.converged = converged;
-      const Correspondences c =
-          correspond(target, source, T, maxDist, params.kernel_share * maxDist, params.threads);
+      const Correspondences c = correspond(target, source, T, maxDist, params.kernel_share * maxDist);
       result.fitness = static_cast<double>(c.matched) / static_cast<double>(source.size());
       result.rmse = c.planar > 0 ? std::sqrt(c.sq_residual / static_cast<double>(c.planar)) : 0.0;
     }

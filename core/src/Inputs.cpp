@@ -10,7 +10,7 @@
 
 namespace dor {
 
-FramePair loadFramePair(const InputSpec& spec) {
+FramePair loadFramePair(const InputSpec& spec, const AlignParams& align) {
   FramePair pair;
   auto& how = pair.transform;
   std::optional<KittiSequence> sequence;
@@ -62,7 +62,7 @@ FramePair loadFramePair(const InputSpec& spec) {
   }
   const bool given = !how.source.empty();
   if ((!given && spec.align == InputSpec::Align::Auto) || spec.align == InputSpec::Align::Refine) {
-    const auto aligned = alignFrames(*pair.a.cloud, *pair.b.cloud, pair.b_to_a, AlignParams{});
+    const auto aligned = alignFrames(*pair.a.cloud, *pair.b.cloud, pair.b_to_a, align);
     pair.b_to_a = aligned.b_to_a;
     how.registered = true;
     how.fitness = aligned.fitness;

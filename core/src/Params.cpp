@@ -1,5 +1,6 @@
 #include "dor/core/Params.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -9,7 +10,24 @@
 namespace dor {
 namespace {
 
-// The one table of parameters: group, key, field, range, unit. Everything else derives from it.
+// The one table of parameters: group ("group" or "group.subgroup"), key, field, range, unit.
+// Everything else derives from it.
+template <typename Align, typename Visitor>
+void visitAlign(Align& a, Visitor&& v) {
+  v("align", "voxel", a.voxel, 0.05, 10, "m");
+  v("align", "levels", a.levels, 1, 5, "");
+  v("align", "max_iterations", a.max_iterations, 1, 1000, "");
+  v("align", "max_correspondence", a.max_correspondence, 0.01, 50, "m");
+  v("align", "kernel_share", a.kernel_share, 0.01, 1, "");
+  v("align", "convergence_rotation", a.convergence_rotation, 1e-9, 0.1, "rad");
+  v("align", "convergence_translation", a.convergence_translation, 1e-9, 1, "m");
+  v("align", "remove_ground", a.remove_ground, 0, 1, "");
+  v("align", "ground_threshold", a.ground_threshold, 0.01, 2, "m");
+  v("align", "ground_max_tilt_deg", a.ground_max_tilt_deg, 0, 90, "deg");
+  v("align", "min_fitness", a.min_fitness, 0, 1, "");
+  v("align", "max_rmse", a.max_rmse, 0.001, 10, "m");
+}
+
 template <typename Params, typename Visitor>
 void visitParams(Params& p, Visitor&& v) {
   v("outliers", "enabled", p.outliers.enabled, 0, 1, "");
@@ -25,36 +43,37 @@ void visitParams(Params& p, Visitor&& v) {
   v("cluster", "tolerance", p.cluster.tolerance, 0.01, 10, "m");
   v("cluster", "min_size", p.cluster.min_size, 1, 1e7, "points");
   v("cluster", "max_size", p.cluster.max_size, 1, 1e7, "points");
-  v("change", "visibility", p.change.visibility, 0, 1, "");
-  v("change", "octree_resolution", p.change.octree_resolution, 0.01, 10, "m");
-  v("change", "neighbour_voxels", p.change.neighbour_voxels, 0, 1, "");
   v("change", "min_range", p.change.min_range, 0, 100, "m");
   v("change", "max_range", p.change.max_range, 0, 1000, "m");
-  v("change", "match_tolerance", p.change.match_tolerance, 0.01, 5, "m");
-  v("change", "image_azimuth_deg", p.change.image_azimuth_deg, 0.01, 5, "deg");
-  v("change", "image_elevation_deg", p.change.image_elevation_deg, 0.01, 5, "deg");
-  v("change", "image_window", p.change.image_window, 0, 10, "cells");
-  v("change", "visibility_margin", p.change.visibility_margin, 0, 10, "m");
-  v("change", "visibility_margin_per_m", p.change.visibility_margin_per_m, 0, 1, "m/m");
-  v("change", "max_speed", p.change.max_speed, 0, 200, "m/s");
-  v("change", "default_gap", p.change.default_gap, 0.001, 10, "s");
-  v("change", "min_track_points", p.change.min_track_points, 1, 1e7, "points");
-  v("change", "max_track_extent", p.change.max_track_extent, 0, 1000, "m");
-  v("change", "min_track_thickness", p.change.min_track_thickness, 0, 10, "m");
-  v("change", "min_face_length", p.change.min_face_length, 0, 100, "m");
-  v("decision", "displaced_share", p.decision.displaced_share, 0, 1, "");
-  v("decision", "min_cluster_points", p.decision.min_cluster_points, 1, 1e7, "points");
-  v("decision", "min_observed_share", p.decision.min_observed_share, 0, 1, "");
-  v("decision", "stationary_speed", p.decision.stationary_speed, 0, 100, "m/s");
-  v("decision", "fast_speed", p.decision.fast_speed, 0, 100, "m/s");
-  v("decision", "motion_cue", p.decision.motion_cue, 0, 1, "");
-  v("decision", "moving_speed", p.decision.moving_speed, 0, 100, "m/s");
-  v("decision", "motion_noise_factor", p.decision.motion_noise_factor, 0, 100, "");
-  v("decision", "min_motion_inliers", p.decision.min_motion_inliers, 0, 1, "");
-  v("decision", "grow_objects", p.decision.grow_objects, 0, 1, "");
-  v("decision", "object_min_height", p.decision.object_min_height, 0, 2, "m");
-  v("decision", "shadow_depth", p.decision.shadow_depth, 0, 20, "m");
-  v("decision", "shadow_above", p.decision.shadow_above, 0, 5, "m");
+  v("change.octree", "resolution", p.change.octree.resolution, 0.01, 10, "m");
+  v("change.octree", "neighbour_voxels", p.change.octree.neighbour_voxels, 0, 1, "");
+  v("change.visibility", "enabled", p.change.visibility.enabled, 0, 1, "");
+  v("change.visibility", "match_tolerance", p.change.visibility.match_tolerance, 0.01, 5, "m");
+  v("change.visibility", "image_azimuth_deg", p.change.visibility.image_azimuth_deg, 0.01, 5, "deg");
+  v("change.visibility", "image_elevation_deg", p.change.visibility.image_elevation_deg, 0.01, 5, "deg");
+  v("change.visibility", "image_window", p.change.visibility.image_window, 0, 10, "cells");
+  v("change.visibility", "margin", p.change.visibility.margin, 0, 10, "m");
+  v("change.visibility", "margin_per_m", p.change.visibility.margin_per_m, 0, 1, "m/m");
+  v("change.tracking", "max_speed", p.change.tracking.max_speed, 0, 200, "m/s");
+  v("change.tracking", "default_gap", p.change.tracking.default_gap, 0.001, 10, "s");
+  v("change.tracking", "min_points", p.change.tracking.min_points, 1, 1e7, "points");
+  v("change.tracking", "max_extent", p.change.tracking.max_extent, 0, 1000, "m");
+  v("change.tracking", "min_thickness", p.change.tracking.min_thickness, 0, 10, "m");
+  v("change.tracking", "min_face_length", p.change.tracking.min_face_length, 0, 100, "m");
+  v("decision.evidence", "vacated_share", p.decision.evidence.vacated_share, 0, 1, "");
+  v("decision.evidence", "min_observed_share", p.decision.evidence.min_observed_share, 0, 1, "");
+  v("decision.evidence", "min_cluster_points", p.decision.evidence.min_cluster_points, 1, 1e7, "points");
+  v("decision.motion", "enabled", p.decision.motion.enabled, 0, 1, "");
+  v("decision.motion", "moving_speed", p.decision.motion.moving_speed, 0, 100, "m/s");
+  v("decision.motion", "noise_factor", p.decision.motion.noise_factor, 0, 100, "");
+  v("decision.motion", "min_aligned_share", p.decision.motion.min_aligned_share, 0, 1, "");
+  v("decision.motion", "stationary_speed", p.decision.motion.stationary_speed, 0, 100, "m/s");
+  v("decision.motion", "fast_speed", p.decision.motion.fast_speed, 0, 100, "m/s");
+  v("decision.growth", "enabled", p.decision.growth.enabled, 0, 1, "");
+  v("decision.growth", "object_min_height", p.decision.growth.object_min_height, 0, 2, "m");
+  v("decision.growth", "shadow_depth", p.decision.growth.shadow_depth, 0, 20, "m");
+  v("decision.growth", "shadow_above", p.decision.growth.shadow_above, 0, 5, "m");
+  visitAlign(p.align, v);
   v("", "keep_noise", p.keep_noise, 0, 1, "");
 }
 
@@ -78,19 +97,49 @@ std::string formatNumber(double v) {
   return out.str();
 }
 
+// Range problems of the fields `visit` reaches, one readable message each.
+template <typename Params, typename Visit>
+std::vector<std::string> rangeProblems(const Params& p, Visit&& visit) {
+  std::vector<std::string> problems;
+  visit(p,
+        [&](const char* group, const char* key, const auto& value, double lo, double hi, const char* unit) {
+          const double v = static_cast<double>(value);
+          if (!std::isfinite(v) || v < lo || v > hi) {
+            problems.push_back(fullKey(group, key) + " = " + formatNumber(v) + " is out of range [" +
+                               formatNumber(lo) + ", " + formatNumber(hi) + "]" +
+                               (*unit ? std::string(" ") + unit : ""));
+          }
+        });
+  return problems;
+}
+
+// "change.visibility.match_tolerance" -> "/change/visibility/match_tolerance"
+nlohmann::json::json_pointer pointerTo(const std::string& dottedKey) {
+  std::string path = "/" + dottedKey;
+  std::replace(path.begin(), path.end(), '.', '/');
+  return nlohmann::json::json_pointer(path);
+}
+
+// The dotted keys of every leaf (non-object value) of `json`.
+void leafKeys(const nlohmann::json& json, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& [name, value] : json.items()) {
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    if (value.is_object())
+      leafKeys(value, key, out);
+    else
+      out.push_back(key);
+  }
+}
+
 }  // namespace
 
+std::vector<std::string> AlignParams::validate() const {
+  return rangeProblems(*this, [](const AlignParams& a, auto&& v) { visitAlign(a, v); });
+}
+
 std::vector<std::string> PipelineParams::validate() const {
-  std::vector<std::string> problems;
-  visitParams(*this, [&](const char* group, const char* key, const auto& value, double lo, double hi,
-                         const char* unit) {
-    const double v = static_cast<double>(value);
-    if (!std::isfinite(v) || v < lo || v > hi) {
-      problems.push_back(fullKey(group, key) + " = " + formatNumber(v) + " is out of range [" +
-                         formatNumber(lo) + ", " + formatNumber(hi) + "]" +
-                         (*unit ? std::string(" ") + unit : ""));
-    }
-  });
+  std::vector<std::string> problems =
+      rangeProblems(*this, [](const PipelineParams& p, auto&& v) { visitParams(p, v); });
   if (cluster.max_size < cluster.min_size) {
     problems.push_back("cluster.max_size (" + std::to_string(cluster.max_size) +
                        ") is smaller than cluster.min_size (" + std::to_string(cluster.min_size) + ")");
@@ -100,13 +149,8 @@ std::vector<std::string> PipelineParams::validate() const {
 
 nlohmann::json toJson(const PipelineParams& params) {
   nlohmann::json json = nlohmann::json::object();
-  visitParams(params,
-              [&](const char* group, const char* key, const auto& value, double, double, const char*) {
-                if (*group)
-                  json[group][key] = value;
-                else
-                  json[key] = value;
-              });
+  visitParams(params, [&](const char* group, const char* key, const auto& value, double, double,
+                          const char*) { json[pointerTo(fullKey(group, key))] = value; });
   return json;
 }
 
@@ -118,30 +162,17 @@ PipelineParams paramsFromJson(const nlohmann::json& json, const PipelineParams& 
   visitParams(params, [&](const char* group, const char* key, auto&, double, double, const char*) {
     known.push_back(fullKey(group, key));
   });
-  auto isKnown = [&](const std::string& k) {
-    return std::find(known.begin(), known.end(), k) != known.end();
-  };
-  for (const auto& [name, value] : json.items()) {
-    if (value.is_object()) {
-      for (const auto& [sub, subValue] : value.items()) {
-        (void)subValue;
-        if (!isKnown(name + "." + sub))
-          throw std::invalid_argument("unknown parameter '" + name + "." + sub + "'");
-      }
-    } else if (!isKnown(name)) {
-      throw std::invalid_argument("unknown parameter '" + name + "'");
-    }
-  }
+  std::vector<std::string> given;
+  leafKeys(json, "", given);
+  for (const auto& key : given)
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      throw std::invalid_argument("unknown parameter '" + key + "' (`dor params` lists them all)");
   visitParams(params, [&](const char* group, const char* key, auto& field, double, double, const char*) {
     using T = std::decay_t<decltype(field)>;
-    const nlohmann::json* node = &json;
-    if (*group) {
-      if (!json.contains(group)) return;
-      node = &json.at(group);
-    }
-    if (!node->contains(key)) return;
-    const auto& value = node->at(key);
     const std::string name = fullKey(group, key);
+    const auto pointer = pointerTo(name);
+    if (!json.contains(pointer)) return;
+    const auto& value = json.at(pointer);
     if constexpr (std::is_same_v<T, bool>) {
       if (!value.is_boolean()) throw std::invalid_argument("parameter '" + name + "' must be true or false");
       field = value.get<bool>();
@@ -189,7 +220,7 @@ const std::vector<ParamInfo>& paramInfos() {
 }
 
 std::vector<std::string> unusedParams(const PipelineParams& params) {
-  if (params.change.visibility) return {"change.octree_resolution", "change.neighbour_voxels"};
+  if (params.change.visibility.enabled) return {"change.octree.resolution", "change.octree.neighbour_voxels"};
   return {};
 }
 

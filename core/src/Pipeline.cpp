@@ -122,17 +122,22 @@ namespace {
 
 // First stage whose own parameter group changed; stages before it can be reused.
 int firstChangedStage(const PipelineParams& before, const PipelineParams& after) {
-  const auto a = toJson(before), b = toJson(after);
+  // Keys that affect neither run are not a change.
+  auto relevant = [](const PipelineParams& p) {
+    nlohmann::json json = toJson(p);
+    for (const auto& key : unusedParams(p)) {
+      std::string path = "/" + key;
+      std::replace(path.begin(), path.end(), '.', '/');
+      const nlohmann::json::json_pointer pointer(path);
+      json[pointer.parent_pointer()].erase(pointer.back());
+    }
+    return json;
+  };
+  const auto a = relevant(before), b = relevant(after);
   if (a["outliers"] != b["outliers"]) return 1;
   if (a["ground"] != b["ground"]) return 2;
   if (a["cluster"] != b["cluster"]) return 3;
-  // Keys that affect neither run are not a change.
-  auto relevant = [](nlohmann::json change, const PipelineParams& p) {
-    for (const auto& key : unusedParams(p))
-      if (key.rfind("change.", 0) == 0) change.erase(key.substr(7));
-    return change;
-  };
-  if (relevant(a["change"], before) != relevant(b["change"], after)) return 4;
+  if (a["change"] != b["change"]) return 4;
   if (a != b) return 5;
   return static_cast<int>(IncrementalPipeline::kStages.size());
 }
@@ -147,7 +152,7 @@ double timed(F&& f) {
 double gapSeconds(const FramePair& pair, const ChangeParams& c) {
   if (pair.a.timestamp && pair.b.timestamp && *pair.b.timestamp != *pair.a.timestamp)
     return std::abs(*pair.b.timestamp - *pair.a.timestamp);
-  return c.default_gap;
+  return c.tracking.default_gap;
 }
 
 Eigen::Vector3f centroidOf(const Cloud& cloud, const Indices& members) {
@@ -167,13 +172,13 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
     Eigen::Vector2f minorAxis = Eigen::Vector2f::Zero();
   };
   auto shapeOf = [&](const Cloud& cloud, const Indices& members) -> Shape {
-    if (static_cast<int>(members.size()) < params.min_track_points) return {};
+    if (static_cast<int>(members.size()) < params.tracking.min_points) return {};
     Eigen::Vector2f lo = Eigen::Vector2f::Constant(INFINITY), hi = -lo, mean = Eigen::Vector2f::Zero();
     for (int i : members) {
       const Eigen::Vector2f p = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>();
       lo = lo.cwiseMin(p), hi = hi.cwiseMax(p), mean += p;
     }
-    if ((hi - lo).maxCoeff() > params.max_track_extent) return {};
+    if ((hi - lo).maxCoeff() > params.tracking.max_extent) return {};
     mean /= static_cast<float>(members.size());
     Eigen::Matrix2f covariance = Eigen::Matrix2f::Zero();
     for (int i : members) {
@@ -201,7 +206,7 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
   std::vector<int> clusterOf(other.cloud->size(), -1);
   for (std::size_t j = 0; j < other.clusters.size(); ++j)
     for (int i : other.clusters[j]) clusterOf[static_cast<std::size_t>(i)] = static_cast<int>(j);
-  const auto tolerance = static_cast<float>(params.match_tolerance);
+  const auto tolerance = static_cast<float>(params.visibility.match_tolerance);
   auto inPlacePartner = [&](const Indices& members) {
     std::map<int, int> votes;
     for (int i : members) {
@@ -217,11 +222,11 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
   for (std::size_t k = 0; k < self.clusters.size(); ++k) {
     const Shape shape = shapeOf(*self.cloud, self.clusters[k]);
     if (shape.spread < 0) continue;
-    if (shape.spread < params.min_track_thickness) {
+    if (shape.spread < params.tracking.min_thickness) {
       self.faceNormal[k] = shape.minorAxis;
       // A planar one (a fragment of a wall cut off by occlusion) is a face whatever its length.
       self.longFace[k] =
-          shape.length >= params.min_face_length || shape.spread < params.min_track_thickness / 4;
+          shape.length >= params.tracking.min_face_length || shape.spread < params.tracking.min_thickness / 4;
     }
     // Mostly still in place: register against what is there (an object sliding along itself,
     // or the same object clustered differently); otherwise the nearest similar cluster.
@@ -241,7 +246,7 @@ void trackClusters(FrameStages& self, const FrameStages& other, double maxShift,
     // scan lines there.
     const float range = (mine[k] - self.origin).norm();
     const float inlierDistance =
-        std::max(0.15f, range * static_cast<float>(params.image_elevation_deg * M_PI / 180));
+        std::max(0.15f, range * static_cast<float>(params.visibility.image_elevation_deg * M_PI / 180));
     self.motion[k] =
         registerCluster(*self.cloud, self.clusters[k], *other.cloud,
                         other.clusters[static_cast<std::size_t>(self.partner[k])], inlierDistance);
@@ -292,7 +297,9 @@ class Shadow {
  public:
   Shadow(const Cluster& c, const Cloud& cloud, const Eigen::Vector3f& origin, const DecisionParams& d,
          float lateral)
-      : origin_(origin.head<2>()), lateral_(lateral), top_(c.max.z() + static_cast<float>(d.shadow_above)) {
+      : origin_(origin.head<2>()),
+        lateral_(lateral),
+        top_(c.max.z() + static_cast<float>(d.growth.shadow_above)) {
     azimuth_ = azimuthOf(c.centroid.head<2>() - origin_);
     for (int i : c.indices) {
       const Eigen::Vector2f p = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>() - origin_;
@@ -300,7 +307,7 @@ class Shadow {
       nearest_ = std::min(nearest_, p.norm());
       farthest_ = std::max(farthest_, p.norm());
     }
-    farthest_ += static_cast<float>(d.shadow_depth);
+    farthest_ += static_cast<float>(d.growth.shadow_depth);
     nearest_ -= lateral;
   }
   bool contains(const Eigen::Vector3f& point) const {
@@ -361,7 +368,7 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
     }
   }
 
-  const float minHeight = static_cast<float>(params.decision.object_min_height);
+  const float minHeight = static_cast<float>(params.decision.growth.object_min_height);
   const auto noise = static_cast<std::uint8_t>(PointLabel::Noise);
   const auto ground = static_cast<std::uint8_t>(PointLabel::Ground);
   for (std::size_t k = first; k < clusters.size(); ++k) {
@@ -465,13 +472,14 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   stage(4, [&] {
     // Each frame's non-ground points against everything the other frame saw (ground included).
     const ChangeParams& c = params.change;
-    const double maxShift = c.max_speed * gapSeconds(pair, c);
+    const double maxShift = c.tracking.max_speed * gapSeconds(pair, c);
     // Each frame against the other: the two halves touch disjoint outputs, so they run side by side.
     auto judge = [&](FrameStages& self, const FrameStages& other) {
-      self.evidence = c.visibility ? visibilityChange(*self.cloud, self.ground.rest, *other.cloud,
-                                                      other.outliers.inliers, c, self.origin, other.origin)
-                                   : octreeChange(*self.cloud, self.ground.rest, *other.cloud,
-                                                  other.outliers.inliers, c, self.origin);
+      self.evidence = c.visibility.enabled
+                          ? visibilityChange(*self.cloud, self.ground.rest, *other.cloud,
+                                             other.outliers.inliers, c, self.origin, other.origin)
+                          : octreeChange(*self.cloud, self.ground.rest, *other.cloud, other.outliers.inliers,
+                                         c, self.origin);
       trackClusters(self, other, maxShift, c);
     };
     auto judgeB = std::async(std::launch::async, [&] { judge(B, A); });
@@ -490,7 +498,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     int nextId = 0;
     const double gap = gapSeconds(pair, params.change);
     const BackgroundMotion background = backgroundMotion(A, B);
-    const bool transformOff = background.shift.norm() > params.change.match_tolerance / 2;
+    const bool transformOff = background.shift.norm() > params.change.visibility.match_tolerance / 2;
     result.background_shift = background.shift;
     for (int f = 0; f < 2; ++f) {
       const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
@@ -552,9 +560,9 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           c.displacement.head<2>() -= background.shift;
           c.speed = c.displacement.head<2>().norm() / gap;
           c.aligned_share = motion.inlier_share;
-          c.motion = c.speed < d.stationary_speed ? MotionClass::Stationary
-                     : c.speed < d.fast_speed     ? MotionClass::SlowMoving
-                                                  : MotionClass::FastMoving;
+          c.motion = c.speed < d.motion.stationary_speed ? MotionClass::Stationary
+                     : c.speed < d.motion.fast_speed     ? MotionClass::SlowMoving
+                                                         : MotionClass::FastMoving;
         }
         const Eigen::Vector2f shift = c.displacement.head<2>();
         const Eigen::Vector2f& normal = fs.faceNormal[k];
@@ -563,7 +571,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
             std::sqrt(std::max(0.0, static_cast<double>(shift.squaredNorm()) - across * across));
         const bool thin = !normal.isZero();
         const double observableShift =
-            !thin || (!fs.longFace[k] && along > params.change.match_tolerance) ? shift.norm() : across;
+            !thin || (!fs.longFace[k] && along > params.change.visibility.match_tolerance) ? shift.norm()
+                                                                                           : across;
         const double observableSpeed = observableShift / gap;
         // A face that moved across itself by more than the match tolerance left its old place,
         // so most of it cannot still be matched.
@@ -571,20 +580,21 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
             static_cast<double>(c.judged - c.displaced) / static_cast<double>(members.size());
         const bool faceLeft =
             !fs.longFace[k] ||
-            std::abs((shift + background.shift).dot(normal)) <= params.change.match_tolerance ||
-            matchedShare <= 1 - d.displaced_share;
+            std::abs((shift + background.shift).dot(normal)) <= params.change.visibility.match_tolerance ||
+            matchedShare <= 1 - d.evidence.vacated_share;
         // A shift below the spacing of the sensor's samples at that range is not measurable.
         // A cluster only a scan line or two tall is a slice whose place on the object changes with
         // the viewpoint: its shift is not measurable below the spacing of the lines either.
-        const double lineSpacing = c.range * params.change.image_elevation_deg * M_PI / 180;
-        const double sampleSpacing = std::max(c.range * params.change.image_azimuth_deg * M_PI / 180,
-                                              c.max.z() - c.min.z() < 2 * lineSpacing ? lineSpacing : 0.0);
+        const double lineSpacing = c.range * params.change.visibility.image_elevation_deg * M_PI / 180;
+        const double sampleSpacing =
+            std::max(c.range * params.change.visibility.image_azimuth_deg * M_PI / 180,
+                     c.max.z() - c.min.z() < 2 * lineSpacing ? lineSpacing : 0.0);
         // Moving farther than the match tolerance leaves some observed point vacated; a cluster
         // mostly observed with none is in place and its registration slid.
         // (The evidence was taken through the B-to-A transform, so the shift to test is the
         // registered one, background included.)
         const Eigen::Vector2f registeredShift = shift + background.shift;
-        const bool contradicted = registeredShift.norm() > params.change.match_tolerance &&
+        const bool contradicted = registeredShift.norm() > params.change.visibility.match_tolerance &&
                                   2 * static_cast<std::size_t>(c.judged) > members.size() && c.displaced == 0;
         // Registered both ways, a real motion comes out the same, reversed; a fit to noise does not.
         const bool consistent =
@@ -594,36 +604,37 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
                     .norm() <= 0.5 * motion.translation.head<2>().norm();
         // A registration may miss the background's shift (an object sliding along itself), so a
         // real motion must also stand out of that shift itself.
-        const double minShift = std::max({d.motion_noise_factor * background.spread, sampleSpacing,
+        const double minShift = std::max({d.motion.noise_factor * background.spread, sampleSpacing,
                                           2 * static_cast<double>(background.shift.norm())});
-        const bool registered = consistent && motion.inlier_share >= d.min_motion_inliers;
+        const bool registered = consistent && motion.inlier_share >= d.motion.min_aligned_share;
         // Shifted as the static background did: what an error of the B-to-A transform does.
-        const bool withBackground = registered && shift.norm() < std::max(d.moving_speed * gap, minShift);
-        const bool trackedMoving = !contradicted && d.motion_cue && registered &&
-                                   observableSpeed >= d.moving_speed && observableShift >= minShift &&
+        const bool withBackground =
+            registered && shift.norm() < std::max(d.motion.moving_speed * gap, minShift);
+        const bool trackedMoving = !contradicted && d.motion.enabled && registered &&
+                                   observableSpeed >= d.motion.moving_speed && observableShift >= minShift &&
                                    faceLeft;
-        if (static_cast<int>(members.size()) < d.min_cluster_points) {
+        if (static_cast<int>(members.size()) < d.evidence.min_cluster_points) {
           c.reason = "too small to judge";
         } else if (trackedMoving) {
           c.dynamic = true;
           c.reason = "tracked moving at " + std::to_string(observableSpeed).substr(0, 4) + " m/s" +
                      (observableShift < shift.norm() ? " across its face" : "") + " (" +
                      percent(motion.inlier_share) + " of points aligned)";
-        } else if (c.judged == 0 || c.observed_share < d.min_observed_share) {
+        } else if (c.judged == 0 || c.observed_share < d.evidence.min_observed_share) {
           c.reason = "not enough observed by the other frame (" + percent(c.observed_share) + " < " +
-                     percent(d.min_observed_share) + "; " + std::to_string(c.occluded) + " occluded, " +
-                     std::to_string(c.unobserved) + " unobserved)";
-        } else if (c.displaced_share >= d.displaced_share && transformOff && withBackground) {
+                     percent(d.evidence.min_observed_share) + "; " + std::to_string(c.occluded) +
+                     " occluded, " + std::to_string(c.unobserved) + " unobserved)";
+        } else if (c.displaced_share >= d.evidence.vacated_share && transformOff && withBackground) {
           c.reason =
               "vacated " + percent(c.displaced_share) +
               " of observed points, but moved as the static background did (the B-to-A transform's error)";
-        } else if (c.displaced_share >= d.displaced_share) {
+        } else if (c.displaced_share >= d.evidence.vacated_share) {
           c.dynamic = true;
           c.reason = "vacated " + percent(c.displaced_share) +
-                     " of observed points >= " + percent(d.displaced_share);
+                     " of observed points >= " + percent(d.evidence.vacated_share);
         } else {
-          c.reason =
-              "vacated " + percent(c.displaced_share) + " of observed points < " + percent(d.displaced_share);
+          c.reason = "vacated " + percent(c.displaced_share) + " of observed points < " +
+                     percent(d.evidence.vacated_share);
         }
         const auto label = static_cast<std::uint8_t>(c.dynamic ? PointLabel::Dynamic : PointLabel::Static);
         for (int i : members) {
@@ -632,7 +643,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         }
         result.clusters.push_back(std::move(c));
       }
-      if (params.decision.grow_objects) growDynamicClusters(result.clusters, firstCluster, fs, out, params);
+      if (params.decision.growth.enabled) growDynamicClusters(result.clusters, firstCluster, fs, out, params);
     }
   });
   s.stats[5].name = kStages[5];
@@ -645,7 +656,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   result.b_to_a = pair.b_to_a;
   result.b_in_a = B.cloud;
   result.warnings = pair.warnings;
-  if (result.background_shift.norm() > params.change.match_tolerance / 2)  // as transformOff above
+  if (result.background_shift.norm() > params.change.visibility.match_tolerance / 2)  // as transformOff above
     result.warnings.push_back(
         "the clusters tracked between the frames moved by a median " +
         std::to_string(static_cast<int>(std::lround(100 * result.background_shift.norm()))) +

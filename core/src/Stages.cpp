@@ -147,14 +147,14 @@ std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, con
                                    const Indices& referenceIndices, const ChangeParams& params,
                                    const Eigen::Vector3f& queryOrigin) {
   std::vector<Evidence> result(query.size(), Evidence::Vacated);
-  pcl::octree::OctreePointCloudSearch<Point> octree(params.octree_resolution);
+  pcl::octree::OctreePointCloudSearch<Point> octree(params.octree.resolution);
   if (!referenceIndices.empty()) {
     octree.setInputCloud(reference.makeShared(),
                          std::make_shared<pcl::Indices>(referenceIndices.begin(), referenceIndices.end()));
     octree.addPointsFromInputCloud();
   }
-  const double r = params.octree_resolution;
-  const int span = params.neighbour_voxels ? 1 : 0;
+  const double r = params.octree.resolution;
+  const int span = params.octree.neighbour_voxels ? 1 : 0;
   for (std::size_t q = 0; q < query.size(); ++q) {
     const auto& p = cloud[static_cast<std::size_t>(query[q])];
     if (outsideJudgedRange(p, queryOrigin, params)) {
@@ -284,9 +284,9 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
                                        const Eigen::Vector3f& referenceOrigin) {
   std::vector<Evidence> result(query.size(), Evidence::Unobserved);
   const PointIndex index(reference, referenceIndices);
-  const RangeImage image(reference, referenceIndices, referenceOrigin, params.image_azimuth_deg,
-                         params.image_elevation_deg);
-  const auto tolerance = static_cast<float>(params.match_tolerance);
+  const RangeImage image(reference, referenceIndices, referenceOrigin, params.visibility.image_azimuth_deg,
+                         params.visibility.image_elevation_deg);
+  const auto tolerance = static_cast<float>(params.visibility.match_tolerance);
   for (std::size_t q = 0; q < query.size(); ++q) {
     const auto& p = cloud[static_cast<std::size_t>(query[q])];
     if (outsideJudgedRange(p, queryOrigin, params)) {
@@ -299,9 +299,9 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
       continue;
     }
     const float range = image.rangeTo(p.getVector3fMap());
-    const float seen = image.nearestAround(p.getVector3fMap(), params.image_window);
+    const float seen = image.nearestAround(p.getVector3fMap(), params.visibility.image_window);
     const float margin =
-        static_cast<float>(params.visibility_margin + params.visibility_margin_per_m * range);
+        static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range);
     if (!std::isfinite(seen))
       result[q] = Evidence::Unobserved;
     else if (seen > range + margin)

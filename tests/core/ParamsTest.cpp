@@ -29,6 +29,15 @@ TEST(Params, PartialJsonOverridesOnlyGivenKeys) {
   EXPECT_EQ(p.cluster.max_size, PipelineParams{}.cluster.max_size);
 }
 
+TEST(Params, SubgroupsNestInJson) {
+  const auto p = dor::paramsFromJson(nlohmann::json::parse(
+      R"({"change": {"visibility": {"match_tolerance": 0.25}}, "align": {"voxel": 0.4}})"));
+  EXPECT_DOUBLE_EQ(p.change.visibility.match_tolerance, 0.25);
+  EXPECT_DOUBLE_EQ(p.align.voxel, 0.4);
+  EXPECT_EQ(dor::toJson(p)["change"]["visibility"]["match_tolerance"], 0.25);
+  EXPECT_DOUBLE_EQ(dor::getParam(p, "change.visibility.match_tolerance"), 0.25);
+}
+
 TEST(Params, ErrorsNameTheKey) {
   auto message = [](const char* text) {
     try {
@@ -40,6 +49,12 @@ TEST(Params, ErrorsNameTheKey) {
   };
   EXPECT_NE(message(R"({"cluster": {"tolerence": 1}})").find("cluster.tolerence"), std::string::npos);
   EXPECT_NE(message(R"({"nonsense": 1})").find("nonsense"), std::string::npos);
+  // A key of the layout before the regrouping: a value where a subgroup now stands.
+  EXPECT_NE(message(R"({"change": {"visibility": false}})").find("'change.visibility'"), std::string::npos);
+  EXPECT_NE(message(R"({"change": {"tracking": {"min_track_points": 3}}})")
+                .find("change.tracking.min_track_points"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"align": {"levels": 9}})").find("align.levels"), std::string::npos);
   EXPECT_NE(message(R"({"outliers": {"k": 0}})").find("outliers.k"), std::string::npos);
   EXPECT_NE(message(R"({"outliers": {"k": 1.5}})").find("outliers.k"), std::string::npos);
   EXPECT_NE(message(R"({"keep_noise": 3})").find("keep_noise"), std::string::npos);
@@ -48,19 +63,19 @@ TEST(Params, ErrorsNameTheKey) {
 
 TEST(Params, ValidateReportsEveryProblem) {
   PipelineParams p;
-  p.change.octree_resolution = 0;
-  p.decision.displaced_share = 1.5;
+  p.change.octree.resolution = 0;
+  p.decision.evidence.vacated_share = 1.5;
   const auto problems = p.validate();
   ASSERT_EQ(problems.size(), 2u);
-  EXPECT_NE(problems[0].find("change.octree_resolution"), std::string::npos);
-  EXPECT_NE(problems[1].find("decision.displaced_share"), std::string::npos);
+  EXPECT_NE(problems[0].find("change.octree.resolution"), std::string::npos);
+  EXPECT_NE(problems[1].find("decision.evidence.vacated_share"), std::string::npos);
 }
 
 TEST(Params, GenericAccessMatchesFields) {
   PipelineParams p;
-  dor::setParam(p, "change.octree_resolution", 0.45);
+  dor::setParam(p, "change.octree.resolution", 0.45);
   dor::setParam(p, "outliers.k", 12.4);
-  EXPECT_DOUBLE_EQ(p.change.octree_resolution, 0.45);
+  EXPECT_DOUBLE_EQ(p.change.octree.resolution, 0.45);
   EXPECT_EQ(p.outliers.k, 12);
   EXPECT_DOUBLE_EQ(dor::getParam(p, "outliers.k"), 12);
   EXPECT_THROW(dor::getParam(p, "no.such"), std::invalid_argument);

@@ -116,19 +116,19 @@ TEST(Pipeline, IncrementalRunRecomputesOnlyDownstreamStages) {
   EXPECT_EQ(pipeline.lastRecomputed().size(), IncrementalPipeline::kStages.size());
 
   // The octree leaf size is not used with visibility on, so only the decision is redone.
-  p.change.octree_resolution = 0.4;
+  p.change.octree.resolution = 0.4;
   pipeline.run(p);
   EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"decision"}));
-  p.change.match_tolerance = 0.25;
+  p.change.visibility.match_tolerance = 0.25;
   pipeline.run(p);
   EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
-  p.change.visibility = false;
+  p.change.visibility.enabled = false;
   pipeline.run(p);
   EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
-  p.change.octree_resolution = 0.3;
+  p.change.octree.resolution = 0.3;
   pipeline.run(p);
   EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
-  p.decision.displaced_share = 0.99;
+  p.decision.evidence.vacated_share = 0.99;
   pipeline.run(p);
   EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"decision"}));
   p.cluster.tolerance = 0.6;

@@ -94,7 +94,7 @@ TEST(GeneratedScenes, OtherSeedsScoreAlike) {
 // Another sensor needs only its resolution told: a 16-beam LiDAR has 2 degrees between lines.
 TEST(GeneratedScenes, A16BeamSensorWithItsLineSpacingKeepsTheStaticScene) {
   PipelineParams p;
-  p.change.image_elevation_deg = 2.0;
+  p.change.visibility.image_elevation_deg = 2.0;
   const Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1, p, sim::SceneConfig{}.seed, 16);
   std::cout << "16 beams: SA " << s.eval.sa << " DA " << s.eval.da << "\n";
   EXPECT_GE(s.eval.sa, 99.8);
@@ -103,9 +103,9 @@ TEST(GeneratedScenes, A16BeamSensorWithItsLineSpacingKeepsTheStaticScene) {
 
 TEST(GeneratedScenes, VisibilityAndTrackingBeatThePaperFaithfulSetting) {
   PipelineParams paper;
-  paper.change.visibility = false;
-  paper.decision.motion_cue = false;
-  paper.decision.grow_objects = false;
+  paper.change.visibility.enabled = false;
+  paper.decision.motion.enabled = false;
+  paper.decision.growth.enabled = false;
   const Scored faithful = runScene(sim::SceneConfig::Motion::Straight, 0.1, paper);
   const Scored ours = runScene(sim::SceneConfig::Motion::Straight, 0.1);
   EXPECT_GT(ours.eval.da, faithful.eval.da + 30);

@@ -35,16 +35,16 @@ TEST(LiveRunner, RecomputesOnlyTheStagesDownstreamOfAChange) {
   EXPECT_EQ(c.outputs[0].recomputed.front(), "motion");
   EXPECT_FALSE(runner.busy());
 
-  p.change.match_tolerance = 0.25;
+  p.change.visibility.match_tolerance = 0.25;
   runner.request(p);
   ASSERT_TRUE(test::waitUntil([&] { return c.outputs.size() == 2; }));
   EXPECT_EQ(c.outputs[1].recomputed, (std::vector<std::string>{"change", "decision"}));
 
-  p.decision.displaced_share = 0.3;
+  p.decision.evidence.vacated_share = 0.3;
   runner.request(p);
   ASSERT_TRUE(test::waitUntil([&] { return c.outputs.size() == 3; }));
   EXPECT_EQ(c.outputs[2].recomputed, (std::vector<std::string>{"decision"}));
-  EXPECT_DOUBLE_EQ(c.outputs[2].params.decision.displaced_share, 0.3);
+  EXPECT_DOUBLE_EQ(c.outputs[2].params.decision.evidence.vacated_share, 0.3);
   EXPECT_TRUE(c.errors.isEmpty());
 }
 

@@ -104,7 +104,7 @@ MainWindow* Window::window_ = nullptr;
 }  // namespace
 
 TEST_F(Window, ASliderMoveReRunsTheDecisionAndRepaintsTheRemovedView) {
-  auto* slider = window_->paramPanel()->slider("decision.displaced_share");
+  auto* slider = window_->paramPanel()->slider("decision.evidence.vacated_share");
   ASSERT_NE(slider, nullptr);
   const auto before = window_->result();
   const std::size_t removedBefore = removedPoints(*before);
@@ -116,29 +116,29 @@ TEST_F(Window, ASliderMoveReRunsTheDecisionAndRepaintsTheRemovedView) {
   ASSERT_TRUE(rerun([&] { slider->setValue(0); }));
   snapshot(window_, "threshold-0");
   EXPECT_NE(window_->result(), before);
-  EXPECT_DOUBLE_EQ(window_->params().decision.displaced_share, 0.0);
+  EXPECT_DOUBLE_EQ(window_->params().decision.evidence.vacated_share, 0.0);
   EXPECT_EQ(window_->lastRecomputed(), (std::vector<std::string>{"decision"}));
   EXPECT_GT(removedPoints(*window_->result()), removedBefore);
   const long long redAfter = countPixels(toImage(window_->viewport(ViewKind::Removed)->grabImage())).red;
   EXPECT_GT(redAfter, 2 * redBefore);
   EXPECT_FALSE(window_->stageTimesText().isEmpty());
 
-  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.displaced_share", 0.5); }));
+  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.evidence.vacated_share", 0.5); }));
   EXPECT_EQ(removedPoints(*window_->result()), removedBefore);
 }
 
 TEST_F(Window, AnOctreeChangeReRunsOnlyChangeDetectionAndDecision) {
-  auto* spin = window_->paramPanel()->spinBox("change.octree_resolution");
+  auto* spin = window_->paramPanel()->spinBox("change.octree.resolution");
   ASSERT_NE(spin, nullptr);
   // With visibility on, the octree is not used: nothing but the decision is redone.
-  ASSERT_TRUE(window_->params().change.visibility);
+  ASSERT_TRUE(window_->params().change.visibility.enabled);
   ASSERT_TRUE(rerun([&] { spin->setValue(0.4); }));
   EXPECT_EQ(window_->lastRecomputed(), (std::vector<std::string>{"decision"}));
-  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("change.visibility", 0); }));
+  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("change.visibility.enabled", 0); }));
   ASSERT_TRUE(rerun([&] { spin->setValue(0.3); }));
   EXPECT_EQ(window_->lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
-  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("change.visibility", 1); }));
-  EXPECT_TRUE(window_->params().change.visibility);
+  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("change.visibility.enabled", 1); }));
+  EXPECT_TRUE(window_->params().change.visibility.enabled);
 }
 
 TEST_F(Window, FlippingAClusterChangesTheExportAndUndoRestoresIt) {
@@ -183,12 +183,12 @@ TEST_F(Window, FlippingAClusterChangesTheExportAndUndoRestoresIt) {
 
   // A hand decision survives a re-run that keeps the clusters.
   window_->flipCluster(id);
-  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.displaced_share", 0.45); }));
+  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.evidence.vacated_share", 0.45); }));
   bool stillRemoved = false;
   for (const auto& c : window_->result()->clusters) stillRemoved |= c.id == id && c.dynamic;
   EXPECT_TRUE(stillRemoved);
   window_->undoStack()->undo();
-  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.displaced_share", 0.5); }));
+  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.evidence.vacated_share", 0.5); }));
   window_->selectCluster(-1);
 }
 
@@ -229,8 +229,8 @@ TEST_F(Window, ACorruptFileShowsAMessageAndLeavesTheWindowUsable) {
   for (auto* box : window_->findChildren<QMessageBox*>()) box->close();
   // Same pair, still tunable.
   EXPECT_EQ(window_->pair(), pairBefore);
-  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.displaced_share", 0.55); }));
-  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.displaced_share", 0.5); }));
+  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.evidence.vacated_share", 0.55); }));
+  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.evidence.vacated_share", 0.5); }));
 
   // A bad preset too.
   const QString preset = dir.filePath("bad.json");
@@ -248,18 +248,18 @@ TEST_F(Window, DroppedPresetsLoadAndSavedPresetsRoundTrip) {
   QTemporaryDir dir;
   const QString path = dir.filePath("preset.json");
   dor::PipelineParams p = window_->params();
-  p.decision.displaced_share = 0.6;
+  p.decision.evidence.vacated_share = 0.6;
   {
     std::ofstream out(path.toStdString());
     out << dor::toJson(p).dump(2);
   }
   ASSERT_TRUE(rerun([&] { emit window_->filesDropped({path}); }));
-  EXPECT_DOUBLE_EQ(window_->params().decision.displaced_share, 0.6);
-  EXPECT_DOUBLE_EQ(window_->paramPanel()->spinBox("decision.displaced_share")->value(), 0.6);
+  EXPECT_DOUBLE_EQ(window_->params().decision.evidence.vacated_share, 0.6);
+  EXPECT_DOUBLE_EQ(window_->paramPanel()->spinBox("decision.evidence.vacated_share")->value(), 0.6);
   const QString saved = dir.filePath("saved.json");
   ASSERT_TRUE(window_->savePreset(saved));
-  EXPECT_DOUBLE_EQ(dor::loadParamsFile(saved.toStdString()).decision.displaced_share, 0.6);
-  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.displaced_share", 0.5); }));
+  EXPECT_DOUBLE_EQ(dor::loadParamsFile(saved.toStdString()).decision.evidence.vacated_share, 0.6);
+  ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.evidence.vacated_share", 0.5); }));
 }
 
 TEST_F(Window, CamerasMoveTogetherUnlessUnlinked) {

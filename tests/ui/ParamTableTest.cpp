@@ -28,7 +28,9 @@ TEST(ParamTable, EveryCoreParameterHasAnEntryInsideItsValidRange) {
 TEST(ParamTable, StagesAreGroupedWithTitles) {
   std::set<std::string> groups;
   for (const auto& p : paramUiList()) groups.insert(p.group);
-  for (const char* g : {"outliers", "ground", "cluster", "change", "decision"}) {
+  for (const char* g :
+       {"outliers", "ground", "cluster", "change", "change.octree", "change.visibility", "change.tracking",
+        "decision.evidence", "decision.motion", "decision.growth", "align"}) {
     EXPECT_TRUE(groups.count(g)) << g;
     EXPECT_NE(groupTitle(g), g) << "no title for " << g;
   }

@@ -62,11 +62,11 @@ TEST(ParamPanel, SetParamsShowsValuesWithoutEmitting) {
   ParamPanel panel;
   QSignalSpy spy(&panel, &ParamPanel::paramChanged);
   dor::PipelineParams p;
-  p.change.octree_resolution = 0.7;
+  p.change.octree.resolution = 0.7;
   p.outliers.enabled = false;
   panel.setParams(p);
   EXPECT_EQ(spy.count(), 0);
-  EXPECT_DOUBLE_EQ(panel.spinBox("change.octree_resolution")->value(), 0.7);
+  EXPECT_DOUBLE_EQ(panel.spinBox("change.octree.resolution")->value(), 0.7);
   EXPECT_FALSE(panel.checkBox("outliers.enabled")->isChecked());
   panel.checkBox("outliers.enabled")->setChecked(true);
   EXPECT_EQ(spy.count(), 1);
@@ -76,13 +76,13 @@ TEST(ParamPanel, SetParamsShowsValuesWithoutEmitting) {
 TEST(ParamPanel, GreysOutWhatCannotChangeTheResult) {
   ParamPanel panel;
   // Visibility evidence on (the default): the octree is not used.
-  EXPECT_FALSE(panel.spinBox("change.octree_resolution")->isEnabled());
-  EXPECT_FALSE(panel.slider("change.octree_resolution")->isEnabled());
-  EXPECT_FALSE(panel.checkBox("change.neighbour_voxels")->isEnabled());
-  EXPECT_TRUE(panel.spinBox("change.match_tolerance")->isEnabled());
-  panel.setValue("change.visibility", 0);
-  EXPECT_TRUE(panel.spinBox("change.octree_resolution")->isEnabled());
-  EXPECT_TRUE(panel.checkBox("change.neighbour_voxels")->isEnabled());
+  EXPECT_FALSE(panel.spinBox("change.octree.resolution")->isEnabled());
+  EXPECT_FALSE(panel.slider("change.octree.resolution")->isEnabled());
+  EXPECT_FALSE(panel.checkBox("change.octree.neighbour_voxels")->isEnabled());
+  EXPECT_TRUE(panel.spinBox("change.visibility.match_tolerance")->isEnabled());
+  panel.setValue("change.visibility.enabled", 0);
+  EXPECT_TRUE(panel.spinBox("change.octree.resolution")->isEnabled());
+  EXPECT_TRUE(panel.checkBox("change.octree.neighbour_voxels")->isEnabled());
 }
 
 TEST(ParamPanel, MarksTheParametersAProblemNames) {

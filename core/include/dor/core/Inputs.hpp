@@ -27,8 +27,8 @@ struct InputSpec {
 };
 
 // Reads both frames and works out the B-to-A transform: the pose file, else the sequence's
-// poses, else both PCD VIEWPOINTs, else identity (with a warning). Throws std::runtime_error
-// naming the file on bad input.
-FramePair loadFramePair(const InputSpec& spec);
+// poses, else both PCD VIEWPOINTs, else registration with `align` (or identity, with a warning,
+// when registration is off). Throws std::runtime_error naming the file on bad input.
+FramePair loadFramePair(const InputSpec& spec, const AlignParams& align = {});
 
 }  // namespace dor

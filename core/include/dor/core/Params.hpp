@@ -31,58 +31,105 @@ struct ClusterParams {
   int max_size = 50000;    // points, [1, 1e7]; must be >= min_size
 };
 
-struct ChangeParams {
-  // Visibility-aware evidence (off: the paper's octree leaf occupancy alone).
-  bool visibility = true;
-  double octree_resolution = 0.3;          // m, leaf size of the octree (paper mode), [0.01, 10]
-  bool neighbour_voxels = true;            // paper mode: a leaf counts as occupied when a neighbour is
-  double min_range = 2.5;                  // m, nearer points are the vehicle itself and not judged, [0, 100]
-  double max_range = 0.0;                  // m, points beyond are not judged (0: no limit), [0, 1000]
-  double match_tolerance = 0.3;            // m, a point with a counterpart this near is matched, [0.01, 5]
-  double image_azimuth_deg = 0.2;          // deg, range image cell width, [0.01, 5]
-  double image_elevation_deg = 0.4;        // deg, range image cell height, [0.01, 5]
-  int image_window = 1;                    // cells searched around a ray in each direction, [0, 10]
-  double visibility_margin = 0.3;          // m, a return this much farther means "seen through", [0, 10]
-  double visibility_margin_per_m = 0.003;  // m per m of range added to the margin, [0, 1]
-  // Cluster tracking between the frames.
-  double max_speed = 40.0;       // m/s, farther clusters are not the same object, [0, 200]
-  double default_gap = 0.1;      // s, time between the frames when they carry no timestamps, [0.001, 10]
-  int min_track_points = 20;     // points, smaller clusters are not tracked, [1, 1e7]
-  double max_track_extent = 15;  // m, larger clusters (facades) are not tracked, [0, 1000]
+// Change detection between the frames. Points nearer than min_range or beyond max_range are
+// not judged, in either mode.
+struct OctreeParams {            // the paper's: a point is vacated when its leaf is empty in the other frame
+  double resolution = 0.3;       // m, leaf size, [0.01, 10]
+  bool neighbour_voxels = true;  // a leaf counts as occupied when a neighbour is
+};
+
+struct VisibilityParams {  // a point without a counterpart is looked up in the other frame's range image
+  bool enabled = true;     // off: the paper's octree leaf occupancy alone
+  double match_tolerance = 0.3;      // m, a point with a counterpart this near is matched, [0.01, 5]
+  double image_azimuth_deg = 0.2;    // deg, range image cell width, [0.01, 5]
+  double image_elevation_deg = 0.4;  // deg, range image cell height, [0.01, 5]
+  int image_window = 1;              // cells searched around a ray in each direction, [0, 10]
+  double margin = 0.3;               // m, a return this much farther means "seen through", [0, 10]
+  double margin_per_m = 0.003;       // m per m of range added to the margin, [0, 1]
+};
+
+struct TrackingParams {      // each cluster registered onto its partner in the other frame
+  double max_speed = 40.0;   // m/s, farther clusters are not the same object, [0, 200]
+  double default_gap = 0.1;  // s, time between the frames when they carry no timestamps, [0.001, 10]
+  int min_points = 20;       // points, smaller clusters are not tracked, [1, 1e7]
+  double max_extent = 15;    // m, larger clusters (facades) are not tracked, [0, 1000]
   // m, a cluster thinner than this (spread across its main horizontal axis) is a face: only its
   // motion across itself counts, [0, 10]...
-  double min_track_thickness = 0.1;
+  double min_thickness = 0.1;
   // m, ...when it is at least this long; a shorter one must move along itself by more than the
   // match tolerance, [0, 100]
   double min_face_length = 2.0;
 };
 
-struct DecisionParams {
-  double displaced_share = 0.5;     // share of a cluster's observed points that the other frame
+struct ChangeParams {
+  double min_range = 2.5;  // m, nearer points are the vehicle itself and not judged, [0, 100]
+  double max_range = 0.0;  // m, points beyond are not judged (0: no limit), [0, 1000]
+  OctreeParams octree;
+  VisibilityParams visibility;
+  TrackingParams tracking;
+};
+
+// The per-cluster decision.
+struct EvidenceParams {             // what the other frame saw where the cluster's points are
+  double vacated_share = 0.5;       // share of a cluster's observed points that the other frame
                                     // left empty at which it is dynamic, [0, 1]
+  double min_observed_share = 0.3;  // share of a cluster's points observed by the other frame
+                                    // (matched or vacated) needed to remove it, [0, 1]
   int min_cluster_points = 10;      // points, smaller clusters are never removed, [1, 1e7]
-  double min_observed_share = 0.3;  // share of a cluster's points with evidence (matched or
-                                    // vacated) needed to remove it, [0, 1]
-  // Speed classes, from the cluster's registered translation between the frames.
-  double stationary_speed = 1.0;  // m/s, below: stationary, [0, 100]
-  double fast_speed = 8.0;        // m/s, from here: fast-moving (between: slow-moving), [0, 100]
-  // Motion cue: a tracked cluster that moved is dynamic even when its surface slides along
-  // itself (a long truck passing) and so leaves little space vacated.
-  bool motion_cue = true;
+};
+
+// A tracked cluster that moved is dynamic even when its surface slides along itself (a long
+// truck passing) and so leaves little space vacated.
+struct MotionParams {
+  bool enabled = true;
   double moving_speed = 0.8;  // m/s, registered speed from which a cluster moves, [0, 100]
   // ...and its shift (against the static background's) must be this many times the median
   // distance of all tracked clusters' shifts from the background's, [0, 100].
-  double motion_noise_factor = 3.0;
-  double min_motion_inliers = 0.85;  // share of points aligned by the registration, [0, 1]
-  // A removed cluster takes along the ground points inside its footprint that stand this high
-  // above the plane (wheels, underside) and the noise points within the cluster tolerance.
-  bool grow_objects = true;
+  double noise_factor = 3.0;
+  double min_aligned_share = 0.85;  // share of points aligned by the registration, [0, 1]
+  // Speed classes, from the cluster's registered translation between the frames.
+  double stationary_speed = 1.0;  // m/s, below: stationary, [0, 100]
+  double fast_speed = 8.0;        // m/s, from here: fast-moving (between: slow-moving), [0, 100]
+};
+
+// A removed cluster takes along the ground points inside its footprint that stand this high above
+// the plane (wheels, underside) and the noise points within the cluster tolerance. It also takes
+// the kept clusters hidden in its shadow: seen from the sensor within its azimuths, at most
+// `shadow_depth` behind its farthest point and `shadow_above` over its top (the roof or the far
+// end of a car whose near face was removed, a truck's underside).
+struct GrowthParams {
+  bool enabled = true;
   double object_min_height = 0.04;  // m, [0, 2]
-  // It also takes the kept clusters hidden in its shadow: seen from the sensor within its
-  // azimuths, at most `shadow_depth` behind its farthest point and `shadow_above` over its top
-  // (the roof or the far end of a car whose near face was removed, a truck's underside).
-  double shadow_depth = 2.0;  // m, [0, 20]
-  double shadow_above = 0.7;  // m, [0, 5]
+  double shadow_depth = 2.0;        // m, [0, 20]
+  double shadow_above = 0.7;        // m, [0, 5]
+};
+
+struct DecisionParams {
+  EvidenceParams evidence;
+  MotionParams motion;
+  GrowthParams growth;
+};
+
+// Registration of B to A (robust point-to-plane ICP, see alignFrames), when the input asks for it.
+struct AlignParams {
+  // Coarse-to-fine schedule: level l (0 = coarsest) uses voxel * 2^(levels-1-l) and
+  // max_correspondence * 2^(levels-1-l).
+  double voxel = 0.5;                  // m, finest voxel size, [0.05, 10]
+  int levels = 3;                      // coarse-to-fine levels, [1, 5]
+  int max_iterations = 30;             // Gauss-Newton iterations per level, [1, 1000]
+  double max_correspondence = 1.0;     // m, finest-level correspondence distance, [0.01, 50]
+  double kernel_share = 0.3;           // Geman-McClure scale, share of the correspondence distance, [0.01, 1]
+  double convergence_rotation = 1e-5;  // rad, an update below this and ..., [1e-9, 0.1]
+  double convergence_translation = 1e-4;  // m, ... this ends a level, [1e-9, 1]
+  // Ground: one near-horizontal RANSAC plane, removed from both clouds before registering.
+  bool remove_ground = true;
+  double ground_threshold = 0.25;   // m, inlier distance to the plane, [0.01, 2]
+  double ground_max_tilt_deg = 10;  // deg, between the plane normal and the sensor's z axis, [0, 90]
+  // Quality: a result below min_fitness or above max_rmse carries a warning.
+  double min_fitness = 0.5;  // share of B points with a correspondence, [0, 1]
+  double max_rmse = 0.2;     // m, point-to-plane residual, [0.001, 10]
+
+  std::vector<std::string> validate() const;  // "align.<key> ..." per bad field, empty when valid
 };
 
 struct PipelineParams {
@@ -91,13 +138,15 @@ struct PipelineParams {
   ClusterParams cluster;
   ChangeParams change;
   DecisionParams decision;
+  AlignParams align;       // registration of B to A, when the input asks for it
   bool keep_noise = true;  // noise points stay in the static scene
 
   // Readable messages, one per problem, naming the key ("cluster.min_size ..."); empty when valid.
   std::vector<std::string> validate() const;
 };
 
-// JSON mirrors the struct: {"outliers": {"k": 16, ...}, ..., "keep_noise": true}.
+// JSON mirrors the struct: {"outliers": {"k": 16, ...}, "change": {"visibility": {...}, ...}, ...,
+// "keep_noise": true}. Keys are written "group.key" or "group.subgroup.key" elsewhere.
 nlohmann::json toJson(const PipelineParams& params);
 // Starts from `base` and overrides the keys present. Throws std::invalid_argument naming the key
 // for unknown keys, wrong types and values out of range.
@@ -113,8 +162,8 @@ struct ParamInfo {
 };
 const std::vector<ParamInfo>& paramInfos();
 double getParam(const PipelineParams& params, const std::string& key);
-// Keys ("group.name") that do not affect the result with these parameters: the octree's leaf
-// size and neighbours when visibility evidence is on.
+// Keys that do not affect the result with these parameters: the octree's when visibility
+// evidence is on.
 std::vector<std::string> unusedParams(const PipelineParams& params);
 void setParam(PipelineParams& params, const std::string& key, double value);
 
