@@ -12,6 +12,10 @@ add_library(dor_core STATIC
   src/FastStages.cpp
   src/EgoMotion.cpp
   src/PointIndex.cpp
+  src/ScanResolution.cpp
+  src/Tracking.cpp
+  src/Decision.cpp
+  src/Growth.cpp
 )
 target_include_directories(dor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(dor_core PRIVATE ${DOR_WARNINGS})

@@ -15,6 +15,15 @@ nlohmann::json vec(const Eigen::Vector3f& v) {
   return {v.x(), v.y(), v.z()};
 }
 
+nlohmann::json matrixJson(const Eigen::Matrix4d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    rows.push_back(nlohmann::json::array());
+    for (int c = 0; c < 4; ++c) rows.back().push_back(m(r, c));
+  }
+  return rows;
+}
+
 nlohmann::json labelCounts(const PipelineResult& r, const FrameLabels& f) {
   nlohmann::json counts;
   for (auto l : {PointLabel::Static, PointLabel::Ground, PointLabel::Noise, PointLabel::Dynamic})
@@ -23,17 +32,31 @@ nlohmann::json labelCounts(const PipelineResult& r, const FrameLabels& f) {
   return counts;
 }
 
+nlohmann::json cuesJson(const std::vector<Cue>& cues) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& c : cues)
+    out.push_back(
+        {{"name", c.name}, {"vote", c.vote}, {"weight", c.weight}, {"score", c.score()}, {"text", c.text}});
+  return out;
+}
+
+nlohmann::json resolutionJson(const ScanResolution& r) {
+  constexpr double kDeg = 180 / M_PI;
+  nlohmann::json beams = nlohmann::json::array();
+  for (double b : r.beams) beams.push_back(b * kDeg);
+  return {{"azimuth_deg", r.azimuth_rad * kDeg},
+          {"elevation_deg", r.elevation_rad * kDeg},
+          {"beams_deg", beams},
+          {"source", r.source}};
+}
+
 }  // namespace
 
 nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, const PipelineParams& params) {
   nlohmann::json report;
   report["inputs"] = {{"a", pair.a.source}, {"b", pair.b.source}};
-  nlohmann::json transform = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    transform.push_back(nlohmann::json::array());
-    for (int c = 0; c < 4; ++c) transform.back().push_back(result.b_to_a(r, c));
-  }
-  report["b_to_a"] = transform;
+  report["b_to_a"] = matrixJson(result.b_to_a);
+  report["transform_correction"] = matrixJson(result.transform_correction);
   report["transform_source"] = pair.transform.source;
   if (pair.transform.registered)
     report["registration"] = {{"fitness", pair.transform.fitness}, {"rmse", pair.transform.rmse}};
@@ -59,11 +82,11 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
                         {"bbox_max", vec(c.max)},
                         {"range", c.range},
                         {"evidence",
-                         {{"matched", c.judged - c.displaced},
-                          {"vacated", c.displaced},
+                         {{"matched", c.observed - c.vacated},
+                          {"vacated", c.vacated},
                           {"occluded", c.occluded},
                           {"unobserved", c.unobserved}}},
-                        {"displaced_share", c.displaced_share},
+                        {"vacated_share", c.vacated_share},
                         {"observed_share", c.observed_share},
                         {"match", c.match},
                         {"displacement", vec(c.displacement)},
@@ -71,11 +94,17 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
                         {"aligned_share", c.aligned_share},
                         {"motion", motionClassName(c.motion)},
                         {"decision", c.dynamic ? "dynamic" : "static"},
+                        {"ambiguous", c.ambiguous},
+                        {"score", c.score},
+                        {"cues", cuesJson(c.cues)},
+                        {"rule", c.rule},
                         {"reason", c.reason}});
   }
   report["clusters"] = clusters;
   report["warnings"] = result.warnings;
   report["background_shift_m"] = {result.background_shift.x(), result.background_shift.y()};
+  report["resolution"] = {{"a", resolutionJson(result.resolution[0])},
+                          {"b", resolutionJson(result.resolution[1])}};
   return report;
 }
 
@@ -110,6 +139,8 @@ void overrideClusterDecision(PipelineResult& result, int clusterId, bool dynamic
     // The parts taken in an object's shadow follow it.
     if (c.id != clusterId && c.part_of != clusterId) continue;
     c.dynamic = dynamic;
+    c.ambiguous = false;
+    c.rule = "hand override";
     c.reason = dynamic ? "removed by hand" : "kept by hand";
     if (c.id != clusterId) c.reason += " with cluster " + std::to_string(clusterId);
     FrameLabels& labels = c.frame == 0 ? result.a : result.b;

@@ -12,6 +12,7 @@
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace dor {
@@ -172,75 +173,9 @@ std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, con
   return result;
 }
 
-ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
-                              const Indices& to, float inlierDistance, double minGain) {
-  ClusterMotion best;
-  if (from.empty() || to.empty()) return best;
-  // An evenly strided sample is enough to register a rigid object and bounds the cost.
-  constexpr std::size_t kSample = 64;
-  Indices sample;
-  const std::size_t stride = std::max<std::size_t>(1, from.size() / kSample);
-  for (std::size_t k = 0; k < from.size(); k += stride) sample.push_back(from[k]);
-  const PointIndex target(toCloud, to);
-  auto centroid = [](const Cloud& c, const Indices& idx) {
-    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-    for (int i : idx) sum += c[static_cast<std::size_t>(i)].getVector3fMap();
-    return Eigen::Vector3f(sum / static_cast<float>(idx.size()));
-  };
-  auto align = [&](Eigen::Vector3f t) {
-    for (int iteration = 0; iteration < 15; ++iteration) {
-      const float gate = iteration < 5 ? 1.0f : 0.4f;
-      Eigen::Vector3f shift = Eigen::Vector3f::Zero();
-      int used = 0;
-      for (int i : sample) {
-        const Eigen::Vector3f p = fromCloud[static_cast<std::size_t>(i)].getVector3fMap() + t;
-        const PointIndex::Neighbour n = target.nearestWithin(p, gate);
-        if (n.index < 0) continue;
-        shift += toCloud[static_cast<std::size_t>(n.index)].getVector3fMap() - p;
-        ++used;
-      }
-      if (used == 0) break;
-      shift /= static_cast<float>(used);
-      t += shift;
-      if (shift.norm() < 1e-3f) break;
-    }
-    return t;
-  };
-  auto score = [&](const Eigen::Vector3f& t) {
-    ClusterMotion m;
-    m.translation = t;
-    double sum = 0;
-    int inliers = 0;
-    for (int i : sample) {
-      const PointIndex::Neighbour n =
-          target.nearestWithin(fromCloud[static_cast<std::size_t>(i)].getVector3fMap() + t, inlierDistance);
-      if (n.index < 0) continue;
-      sum += n.distance2;
-      ++inliers;
-    }
-    m.inlier_share = static_cast<double>(inliers) / static_cast<double>(sample.size());
-    m.rmse = inliers ? std::sqrt(sum / inliers) : 0;
-    return m;
-  };
-  // Staying put is the null hypothesis: a shift must align clearly more points than none does.
-  const ClusterMotion still = score(Eigen::Vector3f::Zero());
-  best = still;
-  for (const Eigen::Vector3f& start : {Eigen::Vector3f(Eigen::Vector3f::Zero()),
-                                       Eigen::Vector3f(centroid(toCloud, to) - centroid(fromCloud, from))}) {
-    const ClusterMotion moved = score(align(start));
-    const bool alignsMore = moved.inlier_share > std::max(best.inlier_share, still.inlier_share + minGain);
-    // A slow mover shifts by less than the inlier distance: staying put aligns its points too,
-    // only worse.
-    const bool alignsTighter = moved.inlier_share >= std::max(best.inlier_share, still.inlier_share) &&
-                               moved.rmse < 0.5 * still.rmse;
-    if (alignsMore || alignsTighter) best = moved;
-  }
-  return best;
-}
-
 RangeImage::RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
-                       double azimuthDeg, double elevationDeg)
-    : origin_(origin), azRes_(azimuthDeg * M_PI / 180), elRes_(elevationDeg * M_PI / 180) {
+                       const ScanResolution& resolution)
+    : origin_(origin), azRes_(resolution.azimuth_rad), elRes_(resolution.elevation_rad) {
   cols_ = static_cast<int>(std::ceil(2 * M_PI / azRes_));
   rows_ = static_cast<int>(std::ceil(M_PI / elRes_)) + 1;
   nearest_.assign(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), INFINITY);
@@ -281,11 +216,11 @@ float RangeImage::nearestAround(const Eigen::Vector3f& p, int window) const {
 std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
                                        const Indices& referenceIndices, const ChangeParams& params,
                                        const Eigen::Vector3f& queryOrigin,
-                                       const Eigen::Vector3f& referenceOrigin) {
+                                       const Eigen::Vector3f& referenceOrigin,
+                                       const ScanResolution& referenceResolution) {
   std::vector<Evidence> result(query.size(), Evidence::Unobserved);
   const PointIndex index(reference, referenceIndices);
-  const RangeImage image(reference, referenceIndices, referenceOrigin, params.visibility.image_azimuth_deg,
-                         params.visibility.image_elevation_deg);
+  const RangeImage image(reference, referenceIndices, referenceOrigin, referenceResolution);
   const auto tolerance = static_cast<float>(params.visibility.match_tolerance);
   for (std::size_t q = 0; q < query.size(); ++q) {
     const auto& p = cloud[static_cast<std::size_t>(query[q])];

@@ -85,7 +85,7 @@ TEST(Pipeline, RemovesTheMovingBoxKeepsTheParkedOne) {
     if (!c.dynamic || c.frame != 0) continue;
     EXPECT_NEAR(c.centroid.x(), 5, 0.3);
     EXPECT_NEAR(c.centroid.y(), 6, 0.3);
-    EXPECT_GT(c.displaced_share, 0.7);  // the underside lies within two leaves of the ground
+    EXPECT_GT(c.vacated_share, 0.7);  // the underside lies within two leaves of the ground
   }
   // The static scene keeps the ground and the parked box.
   const auto staticScene = r.staticScene(scene.pair.a, true);

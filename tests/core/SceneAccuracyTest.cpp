@@ -116,7 +116,7 @@ TEST(GeneratedScenes, ClustersCarryEvidenceAndSpeed) {
   const Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1);
   int fast = 0, stationary = 0;
   for (const auto& c : s.result.clusters) {
-    EXPECT_EQ(c.judged + c.occluded + c.unobserved <= static_cast<int>(c.indices.size()), true);
+    EXPECT_EQ(c.observed + c.occluded + c.unobserved <= static_cast<int>(c.indices.size()), true);
     fast += c.dynamic && c.motion == MotionClass::FastMoving;
     stationary += !c.dynamic && c.motion == MotionClass::Stationary;
   }
@@ -145,20 +145,34 @@ TEST(GeneratedScenes, PedestriansAreTrackedAsSlowMovers) {
   }
 }
 
-TEST(GeneratedScenes, AnOffTransformIsWarnedAbout) {
+TEST(GeneratedScenes, AnOffTransformIsCorrectedFromTheStaticBackground) {
   Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1);
   EXPECT_LT(s.result.background_shift.norm(), 0.03);
-  for (const auto& w : s.result.warnings) EXPECT_EQ(w.find("looks off"), std::string::npos) << w;
+  EXPECT_TRUE(s.result.transform_correction.isIdentity());
+  for (const auto& w : s.result.warnings) EXPECT_EQ(w.find("off"), std::string::npos) << w;
   // 30 cm of error in the B-to-A transform: every static cluster appears to move by it.
   s.pair.b_to_a(0, 3) += 0.3;
-  const PipelineResult off = runPipeline(s.pair, {});
+  const PipelineResult corrected = runPipeline(s.pair, {});
+  EXPECT_NEAR(corrected.transform_correction(0, 3), -0.3, 0.05);  // B is brought 30 cm back along x
+  EXPECT_NEAR(corrected.transform_correction(1, 3), 0, 0.05);
+  EXPECT_LT(corrected.background_shift.norm(), 0.05);
+  EXPECT_TRUE(std::any_of(corrected.warnings.begin(), corrected.warnings.end(),
+                          [](const std::string& w) { return w.find("corrected") != std::string::npos; }));
+  const Evaluation e = evaluate(corrected.a.labels, s.sequence.frames[0].labels, s.pair.a.cloud.get());
+  std::cout << "30 cm off, corrected: SA " << e.sa << " DA " << e.da << "\n";
+  EXPECT_GE(e.sa, 99.8);
+  EXPECT_GE(e.da, 95.0);
+
+  // Without the correction the error is measured and warned about, and the static scene survives
+  // (the vacated evidence, taken through the erring transform, counts less).
+  PipelineParams uncorrected;
+  uncorrected.change.tracking.correct_transform = false;
+  const PipelineResult off = runPipeline(s.pair, uncorrected);
   EXPECT_NEAR(off.background_shift.x(), 0.3, 0.05);  // B lands 30 cm further along x
   EXPECT_NEAR(off.background_shift.y(), 0, 0.05);
-  // Clusters that moved as the whole background did are kept: the static scene survives.
-  const Evaluation e = evaluate(off.a.labels, s.sequence.frames[0].labels, s.pair.a.cloud.get());
-  std::cout << "30 cm off: SA " << e.sa << " DA " << e.da << "\n";
-  EXPECT_GE(e.sa, 99.5);
-  EXPECT_GE(e.da, 80.0);  // what slides along itself (the truck) must now beat twice the error
+  const Evaluation o = evaluate(off.a.labels, s.sequence.frames[0].labels, s.pair.a.cloud.get());
+  std::cout << "30 cm off, uncorrected: SA " << o.sa << " DA " << o.da << "\n";
+  EXPECT_GE(o.sa, 99.5);
   EXPECT_TRUE(std::any_of(off.warnings.begin(), off.warnings.end(),
                           [](const std::string& w) { return w.find("looks off") != std::string::npos; }));
 }

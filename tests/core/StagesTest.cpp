@@ -102,7 +102,8 @@ TEST(Stages, ChangeDetectionRespectsMaxRange) {
   ChangeParams p;
   p.max_range = 50;
   for (auto e : octreeChange(a, finiteIndices(a), b, {}, p, {0, 0, 0})) EXPECT_EQ(e, Evidence::NotJudged);
-  for (auto e : visibilityChange(a, finiteIndices(a), b, finiteIndices(b), p, {0, 0, 0}, {0, 0, 0}))
+  for (auto e :
+       visibilityChange(a, finiteIndices(a), b, finiteIndices(b), p, {0, 0, 0}, {0, 0, 0}, ScanResolution{}))
     EXPECT_EQ(e, Evidence::NotJudged);
 }
 
@@ -119,7 +120,8 @@ TEST(Stages, VisibilityTellsVacatedFromOccludedAndUnobserved) {
   ChangeParams p;
 
   // B: the box is gone and B sees the wall behind it.
-  const auto vacated = visibilityChange(a, query, wall, finiteIndices(wall), p, {0, 0, 0}, {0, 0, 0});
+  const auto vacated =
+      visibilityChange(a, query, wall, finiteIndices(wall), p, {0, 0, 0}, {0, 0, 0}, ScanResolution{});
   EXPECT_EQ(std::count(vacated.begin(), vacated.end(), Evidence::Vacated), static_cast<long>(query.size()));
 
   // B: the box is still there, but a truck at 5 m hides it.
@@ -127,19 +129,21 @@ TEST(Stages, VisibilityTellsVacatedFromOccludedAndUnobserved) {
   addBox(hidden, {10, 0, 0.5f}, {1, 1, 1}, 0.05f);
   Cloud truckOnly = wall;
   addBox(truckOnly, {5, 0, 0.5f}, {0.5f, 4, 4}, 0.02f);
-  const auto occluded =
-      visibilityChange(a, query, truckOnly, finiteIndices(truckOnly), p, {0, 0, 0}, {0, 0, 0});
+  const auto occluded = visibilityChange(a, query, truckOnly, finiteIndices(truckOnly), p, {0, 0, 0},
+                                         {0, 0, 0}, ScanResolution{});
   EXPECT_EQ(std::count(occluded.begin(), occluded.end(), Evidence::Occluded),
             static_cast<long>(query.size()));
 
   // B: still there, seen: matched.
-  const auto matched = visibilityChange(a, query, hidden, finiteIndices(hidden), p, {0, 0, 0}, {0, 0, 0});
+  const auto matched =
+      visibilityChange(a, query, hidden, finiteIndices(hidden), p, {0, 0, 0}, {0, 0, 0}, ScanResolution{});
   EXPECT_EQ(std::count(matched.begin(), matched.end(), Evidence::Matched), static_cast<long>(query.size()));
 
   // B looked the other way (only points behind the sensor): unobserved.
   Cloud behind;
   addBox(behind, {-10, 0, 0}, {1, 1, 1}, 0.1f);
-  const auto unobserved = visibilityChange(a, query, behind, finiteIndices(behind), p, {0, 0, 0}, {0, 0, 0});
+  const auto unobserved =
+      visibilityChange(a, query, behind, finiteIndices(behind), p, {0, 0, 0}, {0, 0, 0}, ScanResolution{});
   EXPECT_EQ(std::count(unobserved.begin(), unobserved.end(), Evidence::Unobserved),
             static_cast<long>(query.size()));
 }
@@ -148,10 +152,10 @@ TEST(Stages, RangeImageKeepsTheNearestReturnPerCell) {
   Cloud c;
   c.push_back(Point{10, 0, 0, 0});
   c.push_back(Point{5, 0, 0, 0});
-  const RangeImage image(c, finiteIndices(c), {0, 0, 0}, 0.2, 0.4);
+  const RangeImage image(c, finiteIndices(c), {0, 0, 0}, ScanResolution{});
   EXPECT_FLOAT_EQ(image.nearestAround({20, 0, 0}, 0), 5.f);
   EXPECT_TRUE(std::isinf(image.nearestAround({0, 20, 0}, 1)));
   // Measured from another origin, the same points sit at other ranges.
-  const RangeImage shifted(c, finiteIndices(c), {-5, 0, 0}, 0.2, 0.4);
+  const RangeImage shifted(c, finiteIndices(c), {-5, 0, 0}, ScanResolution{});
   EXPECT_FLOAT_EQ(shifted.nearestAround({20, 0, 0}, 0), 10.f);
 }

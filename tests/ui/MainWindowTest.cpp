@@ -111,7 +111,7 @@ TEST_F(Window, ASliderMoveReRunsTheDecisionAndRepaintsTheRemovedView) {
   const long long redBefore = countPixels(toImage(window_->viewport(ViewKind::Removed)->grabImage())).red;
   EXPECT_GT(redBefore, 0);
 
-  // Threshold 0: every judged cluster goes.
+  // Threshold 0: every observed cluster's vacated share votes for removal.
   snapshot(window_, "demo");
   ASSERT_TRUE(rerun([&] { slider->setValue(0); }));
   snapshot(window_, "threshold-0");
@@ -120,7 +120,7 @@ TEST_F(Window, ASliderMoveReRunsTheDecisionAndRepaintsTheRemovedView) {
   EXPECT_EQ(window_->lastRecomputed(), (std::vector<std::string>{"decision"}));
   EXPECT_GT(removedPoints(*window_->result()), removedBefore);
   const long long redAfter = countPixels(toImage(window_->viewport(ViewKind::Removed)->grabImage())).red;
-  EXPECT_GT(redAfter, 2 * redBefore);
+  EXPECT_NE(redAfter, redBefore);  // repainted with what is now removed
   EXPECT_FALSE(window_->stageTimesText().isEmpty());
 
   ASSERT_TRUE(rerun([&] { window_->paramPanel()->setValue("decision.evidence.vacated_share", 0.5); }));
@@ -428,13 +428,13 @@ TEST(WindowWarnings, AnOffTransformStaysWarnedAboutInTheStatusBar) {
   ASSERT_NE(label, nullptr);
 
   ASSERT_TRUE(showPair(off, "off by 30 cm"));
-  EXPECT_TRUE(window.warnings().join("\n").contains("looks off"))
+  EXPECT_TRUE(window.warnings().join("\n").contains("B-to-A transform was off"))
       << window.warnings().join("\n").toStdString();
   EXPECT_TRUE(label->isVisible());
-  EXPECT_TRUE(label->toolTip().contains("looks off"));
+  EXPECT_TRUE(label->toolTip().contains("B-to-A transform was off"));
 
   ASSERT_TRUE(showPair(right, "right transform"));
-  EXPECT_FALSE(window.warnings().join("\n").contains("looks off"));
+  EXPECT_FALSE(window.warnings().join("\n").contains("B-to-A transform"));
   EXPECT_EQ(label->isVisible(), !window.warnings().isEmpty());
   window.close();
 }

@@ -97,11 +97,11 @@ TEST(ParamPanel, MarksTheParametersAProblemNames) {
 namespace {
 nlohmann::json clusters() {
   return nlohmann::json::parse(R"([
-    {"id": 0, "frame": "A", "size": 120, "range": 12.5, "displaced_share": 0.9, "decision": "dynamic",
+    {"id": 0, "frame": "A", "size": 120, "range": 12.5, "vacated_share": 0.9, "decision": "dynamic",
      "reason": "moved", "future_evidence": 0.25},
-    {"id": 1, "frame": "A", "size": 30, "range": 40.0, "displaced_share": 0.1, "decision": "static",
+    {"id": 1, "frame": "A", "size": 30, "range": 40.0, "vacated_share": 0.1, "decision": "static",
      "reason": "stayed", "future_evidence": 0.5},
-    {"id": 2, "frame": "B", "size": 80, "range": 8.0, "displaced_share": 0.0, "decision": "static",
+    {"id": 2, "frame": "B", "size": 80, "range": 8.0, "vacated_share": 0.0, "decision": "static",
      "reason": "stayed", "future_evidence": 0.75}
   ])");
 }
@@ -115,7 +115,7 @@ TEST(ClusterPanel, ShowsEveryFieldIncludingNewOnes) {
   QStringList headers;
   for (int c = 0; c < model->columnCount(); ++c) headers << model->headerData(c, Qt::Horizontal).toString();
   for (const char* h :
-       {"id", "frame", "points", "range (m)", "displaced", "decision", "reason", "future evidence"})
+       {"id", "frame", "points", "range (m)", "vacated", "decision", "reason", "future evidence"})
     EXPECT_TRUE(headers.contains(h)) << h << " not in " << headers.join(",").toStdString();
 }
 

@@ -26,7 +26,7 @@ class ClusterModel : public QAbstractTableModel {
   static constexpr int kDynamicRole = Qt::UserRole + 2;
 
   void set(const nlohmann::json& clusters, const std::set<int>& overridden) {
-    std::vector<std::string> keys = {"id", "frame", "size", "range", "displaced_share", "decision", "reason"};
+    std::vector<std::string> keys = {"id", "frame", "size", "range", "vacated_share", "decision", "reason"};
     for (const auto& c : clusters)
       for (const auto& [k, v] : c.items())
         if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
@@ -93,7 +93,7 @@ class ClusterModel : public QAbstractTableModel {
     const std::string& k = keys_[static_cast<std::size_t>(section)];
     if (k == "size") return "points";
     if (k == "range") return "range (m)";
-    if (k == "displaced_share") return "displaced";
+    if (k == "vacated_share") return "vacated";
     QString s = QString::fromStdString(k);
     s.replace('_', ' ');
     return s;

@@ -40,12 +40,14 @@ struct OctreeParams {            // the paper's: a point is vacated when its lea
 
 struct VisibilityParams {  // a point without a counterpart is looked up in the other frame's range image
   bool enabled = true;     // off: the paper's octree leaf occupancy alone
-  double match_tolerance = 0.3;      // m, a point with a counterpart this near is matched, [0.01, 5]
-  double image_azimuth_deg = 0.2;    // deg, range image cell width, [0.01, 5]
-  double image_elevation_deg = 0.4;  // deg, range image cell height, [0.01, 5]
-  int image_window = 1;              // cells searched around a ray in each direction, [0, 10]
-  double margin = 0.3;               // m, a return this much farther means "seen through", [0, 10]
-  double margin_per_m = 0.003;       // m per m of range added to the margin, [0, 1]
+  double match_tolerance = 0.3;  // m, a point with a counterpart this near is matched, [0.01, 5]
+  // The sensor's resolution: range image cell width and height (uniform rows). 0: estimated from
+  // each frame (its beams as rows), see ScanResolution.
+  double image_azimuth_deg = 0;    // deg, [0, 5]
+  double image_elevation_deg = 0;  // deg, [0, 5]
+  int image_window = 1;            // cells searched around a ray in each direction, [0, 10]
+  double margin = 0.3;             // m, a return this much farther means "seen through", [0, 10]
+  double margin_per_m = 0.003;     // m per m of range added to the margin, [0, 1]
 };
 
 struct TrackingParams {      // each cluster registered onto its partner in the other frame
@@ -53,12 +55,20 @@ struct TrackingParams {      // each cluster registered onto its partner in the 
   double default_gap = 0.1;  // s, time between the frames when they carry no timestamps, [0.001, 10]
   int min_points = 20;       // points, smaller clusters are not tracked, [1, 1e7]
   double max_extent = 15;    // m, larger clusters (facades) are not tracked, [0, 1000]
-  // m, a cluster thinner than this (spread across its main horizontal axis) is a face: only its
-  // motion across itself counts, [0, 10]...
+  // m, a cluster thinner than this (spread across its main horizontal axis) is a face: its
+  // motion along itself counts only as far as the points it left behind confirm it, [0, 10]
   double min_thickness = 0.1;
-  // m, ...when it is at least this long; a shorter one must move along itself by more than the
-  // match tolerance, [0, 100]
-  double min_face_length = 2.0;
+  // The registration of a cluster onto its partner (see registerCluster).
+  int registration_points = 64;  // points, the even sample registered, [4, 10000]
+  double registration_gate =
+      1.0;                // m, correspondence distance of the first iterations (then 0.4 of it), [0.05, 10]
+  double min_gain = 0.1;  // share of points a shift must align beyond no shift, [0, 1]
+  double min_inlier_distance =
+      0.15;                   // m, a point aligns within this, or the line spacing at its range, [0.01, 2]
+  double max_size_ratio = 4;  // a partner has between 1/ratio and ratio times the points, [1, 100]
+  // When the tracked static background moved as a whole (an error of the B-to-A transform), B is
+  // judged again through the transform corrected from it (visibility evidence only).
+  bool correct_transform = true;
 };
 
 struct ChangeParams {
@@ -74,7 +84,8 @@ struct EvidenceParams {             // what the other frame saw where the cluste
   double vacated_share = 0.5;       // share of a cluster's observed points that the other frame
                                     // left empty at which it is dynamic, [0, 1]
   double min_observed_share = 0.3;  // share of a cluster's points observed by the other frame
-                                    // (matched or vacated) needed to remove it, [0, 1]
+                                    // (matched or vacated) from which the vacated share counts
+                                    // fully (from half of it, partly), [0, 1]
   int min_cluster_points = 10;      // points, smaller clusters are never removed, [1, 1e7]
 };
 
@@ -86,7 +97,9 @@ struct MotionParams {
   // ...and its shift (against the static background's) must be this many times the median
   // distance of all tracked clusters' shifts from the background's, [0, 100].
   double noise_factor = 3.0;
-  double min_aligned_share = 0.85;  // share of points aligned by the registration, [0, 1]
+  // Share of points aligned by the registration from which the tracked motion counts fully (it
+  // fades out over the 25 points below), [0.25, 1]
+  double min_aligned_share = 0.85;
   // Speed classes, from the cluster's registered translation between the frames.
   double stationary_speed = 1.0;  // m/s, below: stationary, [0, 100]
   double fast_speed = 8.0;        // m/s, from here: fast-moving (between: slow-moving), [0, 100]
@@ -104,10 +117,15 @@ struct GrowthParams {
   double shadow_above = 0.7;        // m, [0, 5]
 };
 
+// Each cue (vacated share, tracked motion, swept points) votes from -1 (static) to +1 (dynamic)
+// with a weight for how much it can tell; a cluster whose summed score is above zero is removed.
 struct DecisionParams {
   EvidenceParams evidence;
   MotionParams motion;
   GrowthParams growth;
+  // A cluster is marked ambiguous when its score is within this of zero (or its strongest cues
+  // disagree), [0, 3]
+  double ambiguity = 0.25;
 };
 
 // Registration of B to A (robust point-to-plane ICP, see alignFrames), when the input asks for it.

@@ -7,9 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "dor/core/Decision.hpp"
 #include "dor/core/Frame.hpp"
 #include "dor/core/Params.hpp"
 #include "dor/core/Progress.hpp"
+#include "dor/core/ScanResolution.hpp"
 
 namespace dor {
 
@@ -43,21 +45,27 @@ struct Cluster {
   Eigen::Vector3f min = Eigen::Vector3f::Zero(), max = Eigen::Vector3f::Zero();
   float range = 0;  // m, centroid distance from A's sensor origin
   // Evidence from the other frame, in points (see dor::Evidence): observed = matched + vacated.
-  int judged = 0;              // observed points
-  int displaced = 0;           // of those, vacated: the other frame has nothing there
-  int occluded = 0;            // hidden behind something nearer in the other frame
-  int unobserved = 0;          // outside what the other frame saw
-  double displaced_share = 0;  // displaced / judged
-  double observed_share = 0;   // judged / points
-  // Motion between the frames, from the centroid of the matching cluster in the other frame.
+  int observed = 0;           // the other frame observed them: matched or vacated
+  int vacated = 0;            // of those, the other frame saw through where they are
+  int occluded = 0;           // hidden behind something nearer in the other frame
+  int unobserved = 0;         // outside what the other frame saw
+  double vacated_share = 0;   // vacated / observed
+  double observed_share = 0;  // observed / points
+  // Motion between the frames: its registration onto the matching cluster of the other frame.
   int match = -1;  // id of that cluster, -1 when none was found
   // m, from t1 to t2, in A's frame, relative to the static background (see background_shift)
   Eigen::Vector3f displacement = Eigen::Vector3f::Zero();
   double speed = 0;          // m/s
   double aligned_share = 0;  // share of its points the registration onto the match aligned, [0, 1]
   MotionClass motion = MotionClass::Unknown;
+  // The decision (see decideCluster): removed or kept, whether its cues disagreed, its score, each
+  // cue, the rule that decided and the reason in words.
   bool dynamic = false;
-  std::string reason;  // why it was (not) removed, for reports and the GUI
+  bool ambiguous = false;
+  double score = 0;
+  std::vector<Cue> cues;
+  std::string rule;
+  std::string reason;
 };
 
 struct FrameLabels {
@@ -76,11 +84,15 @@ struct PipelineResult {
   std::vector<Cluster> clusters;
   std::vector<StageStats> stages;
   std::vector<std::string> warnings;
+  // The transform B was judged through: the pair's, corrected from the static background when
+  // that moved as a whole (transform_correction, applied to B's points in A's frame).
   Eigen::Matrix4d b_to_a = Eigen::Matrix4d::Identity();
+  Eigen::Matrix4d transform_correction = Eigen::Matrix4d::Identity();
   Cloud::Ptr b_in_a;  // every point of B, motion-compensated into A's frame, original order
   // m, how the static background appears to move from A to B (the median shift of the clusters
   // tracked between the frames): near zero when B-to-A is right.
   Eigen::Vector2f background_shift = Eigen::Vector2f::Zero();
+  std::array<ScanResolution, 2> resolution;  // of A and B, as the change stage used them
 
   std::size_t count(const FrameLabels& f, PointLabel label) const;
   // The static scene of A (every non-dynamic point, noise unless keep_noise is off) and the rest.

@@ -6,6 +6,7 @@
 
 #include "dor/core/Frame.hpp"
 #include "dor/core/Params.hpp"
+#include "dor/core/ScanResolution.hpp"
 
 // The pipeline's stages as free functions. Index lists refer to points of the cloud passed in.
 namespace dor {
@@ -45,30 +46,22 @@ std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, con
                                    const Eigen::Vector3f& queryOrigin);
 
 // Visibility-aware change detection: points with no reference point within the match tolerance
-// are looked up in a range image of `reference` around `referenceOrigin` (all in one frame).
+// are looked up in a range image of `reference` around `referenceOrigin` (all in one frame),
+// sampled as the reference frame's sensor samples.
 std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
                                        const Indices& referenceIndices, const ChangeParams& params,
                                        const Eigen::Vector3f& queryOrigin,
-                                       const Eigen::Vector3f& referenceOrigin);
+                                       const Eigen::Vector3f& referenceOrigin,
+                                       const ScanResolution& referenceResolution);
 
-// Translation of one cluster between the frames by trimmed point-to-point ICP, tried from no
-// shift and from the centroid shift. No shift is the null hypothesis: a shift is kept only when
-// it aligns `minGain` more of the points (a wall seen over different lengths slides along
-// itself and must not look moving), or at least as many with under half the residual (a slow
-// mover, whose points mostly stay within `inlierDistance` of where they were).
-struct ClusterMotion {
-  Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // m, maps `from` onto `to`
-  double inlier_share = 0;  // points of `from` within `inlier_distance` after alignment
-  double rmse = 0;          // m, over those points
-};
-ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
-                              const Indices& to, float inlierDistance = 0.15f, double minGain = 0.1);
-
-// A spherical range image: the nearest return per (azimuth, elevation) cell around an origin.
+// A spherical range image: the nearest return per (azimuth, elevation) cell around an origin,
+// cells one azimuth step wide and one typical beam spacing high. Uniform rows, also for a sensor
+// whose beams are not: a lookup then finds nothing between sparse beams (no evidence) rather
+// than a return a degree away (wrong evidence).
 class RangeImage {
  public:
-  RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin, double azimuthDeg,
-             double elevationDeg);
+  RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
+             const ScanResolution& resolution);
   // Nearest return among the cells within `window` cells of the direction to `p`; +inf when
   // none of them holds a return.
   float nearestAround(const Eigen::Vector3f& p, int window) const;

@@ -1,0 +1,66 @@
+// Which clusters a run got wrong against ground truth, and why it decided so: for tuning the
+// decision. Prints; asserts nothing.
+//   dor_explain SEQ_DIR I J        a KITTI-style sequence with labels/ for scan I
+//   dor_explain --demo SEED GAP    the generated street (straight), frames 0 and 1
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "dor/core/Evaluation.hpp"
+#include "dor/core/Inputs.hpp"
+#include "dor/core/Kitti.hpp"
+#include "dor/core/Pipeline.hpp"
+#include "dor/core/PointCloudIO.hpp"
+#include "dor/sim/Sequence.hpp"
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: dor_explain SEQ_DIR I J | --demo SEED GAP\n");
+    return 2;
+  }
+  dor::FramePair pair;
+  std::vector<std::uint32_t> truth;
+  if (std::string(argv[1]) == "--demo") {
+    dor::sim::SceneConfig config;
+    config.seed = static_cast<std::uint32_t>(std::stoul(argv[2]));
+    config.gap = std::stod(argv[3]);
+    const auto seq = dor::sim::generateSequence(config);
+    pair.a = seq.frames[0].frame;
+    pair.b = seq.frames[1].frame;
+    pair.b_to_a = seq.transformBToA(0, 1);
+    truth = seq.frames[0].labels;
+  } else {
+    dor::InputSpec spec;
+    spec.kitti = argv[1];
+    spec.index_a = std::stoul(argv[2]);
+    spec.index_b = std::stoul(argv[3]);
+    pair = dor::loadFramePair(spec);
+    truth = dor::readSemanticKittiLabels(*dor::openKittiSequence(argv[1]).labelPath(spec.index_a));
+  }
+  const auto result = dor::runPipeline(pair, dor::PipelineParams{});
+  const auto eval = dor::evaluate(result.a.labels, truth, pair.a.cloud.get());
+  std::printf("SA %.2f DA %.2f IoU %.2f objects %d/%d\n", eval.sa, eval.da, eval.iou, eval.objects_correct,
+              eval.objects);
+  // Per cluster of A: its points that are truly moving and truly static.
+  std::map<int, std::pair<int, int>> counts;  // id -> (moving, static)
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const int id = result.a.cluster[i];
+    if (id < 0) continue;
+    (dor::isMovingClass(truth[i] & 0xFFFF) ? counts[id].first : counts[id].second)++;
+  }
+  for (const auto& c : result.clusters) {
+    if (c.frame != 0) continue;
+    const auto [moving, still] = counts[c.id];
+    const bool wrong = c.dynamic ? still > moving : moving > still;
+    if (!wrong && !(c.dynamic && still > 0) && !(!c.dynamic && moving > 0)) continue;
+    std::printf("\ncluster %d: %zu points (%d moving, %d static) at %.1f m, %s\n  %s\n", c.id,
+                c.indices.size(), moving, still, c.range, c.dynamic ? "REMOVED" : "KEPT", c.reason.c_str());
+  }
+  // Moving points no cluster holds.
+  int loose = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i)
+    loose += dor::isMovingClass(truth[i] & 0xFFFF) && result.a.cluster[i] < 0 &&
+             result.a.labels[i] != static_cast<std::uint8_t>(dor::PointLabel::Dynamic);
+  std::printf("\nmoving points in no cluster and kept: %d\n", loose);
+  return 0;
+}

@@ -1,0 +1,85 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "dor/core/Frame.hpp"
+#include "dor/core/Params.hpp"
+#include "dor/core/Stages.hpp"
+
+// Cluster tracking between the two frames: each cluster is paired with a cluster of the other
+// frame and registered onto it, giving its translation from one frame to the other.
+namespace dor {
+
+// Translation of one cluster between the frames by trimmed point-to-point ICP on an even sample
+// of tracking.registration_points, tried from no shift and from the centroid shift. No shift is
+// the null hypothesis: a shift is kept only when it aligns tracking.min_gain more of the points
+// (a wall seen over different lengths slides along itself and must not look moving), or at
+// least as many with under half the residual (a slow mover, whose points mostly stay within
+// `inlierDistance` of where they were).
+struct ClusterMotion {
+  Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // m, maps `from` onto `to`
+  double inlier_share = 0;  // points of `from` within `inlier_distance` after alignment
+  double rmse = 0;          // m, over those points
+};
+ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
+                              const Indices& to, float inlierDistance, const TrackingParams& params);
+
+// One frame's clusters, as tracking reads them (all in A's coordinates).
+struct ClusteredFrame {
+  const Cloud& cloud;
+  const std::vector<Indices>& clusters;
+  Eigen::Vector3f origin;
+  const ScanResolution& resolution;
+};
+
+struct ClusterTrack {
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+  int partner = -1;      // cluster of the other frame it was registered onto, -1 for none
+  ClusterMotion motion;  // onto that partner
+  // A thin cluster (spread across its main horizontal axis below tracking.min_thickness) is a
+  // face: its unit normal, zero for a thick cluster. Its motion along itself is not seen in its
+  // own points; only where it left its old place (its swept points) can show it.
+  Eigen::Vector2f face_normal = Eigen::Vector2f::Zero();
+};
+
+// Pairs each cluster of `self` with the cluster of `other` that holds most of its points in
+// place, else with the nearest one of similar size within `maxShift`, and registers it there.
+std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const ClusteredFrame& other,
+                                        double maxShift, const ChangeParams& params);
+
+// Cluster k of one frame and its partner chose each other.
+bool mutualPartner(const std::vector<ClusterTrack>& self, const std::vector<ClusterTrack>& other,
+                   std::size_t k);
+
+// How the static background appears to move from A to B, from the mutually tracked clusters
+// (most of a scene stands still): their median shift per horizontal axis, which an error of the
+// B-to-A transform makes non-zero, and the median distance of their shifts from it, the noise a
+// real motion must stand out of.
+struct BackgroundMotion {
+  Eigen::Vector2f shift = Eigen::Vector2f::Zero();  // m
+  double spread = 0;                                // m
+};
+BackgroundMotion backgroundMotion(const std::vector<ClusterTrack>& a, const std::vector<ClusterTrack>& b);
+
+// The rigid motion in the ground plane (x, y and yaw, as a 4x4 transform of B's points in A's
+// frame) that brings the static background of B onto A's: a robust fit to the mutually tracked
+// clusters whose registration both ways agrees, most of which stand still. Identity when fewer
+// than three such clusters are tracked, the shift alone when fewer than eight. `scale` (m) is the residual
+// beyond which a cluster counts less (it moved, or its registration failed).
+Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const std::vector<ClusterTrack>& b,
+                                     double scale);
+
+// The points of a cluster that its tracked translation leaves behind (no point of the cluster,
+// moved by it, within `tolerance`), counted by their evidence from the other frame. When the
+// cluster really moved, the other frame saw through those places (vacated); when the
+// registration slid (a wall seen over different lengths), it still sees them (matched).
+struct SweptPoints {
+  int observed = 0;  // matched or vacated
+  int vacated = 0;
+};
+// `evidence` holds one entry per member.
+SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
+                        const Eigen::Vector3f& translation, float tolerance);
+
+}  // namespace dor

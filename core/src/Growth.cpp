@@ -1,0 +1,131 @@
+#include "dor/core/Growth.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+namespace dor {
+namespace {
+
+// The space a removed cluster hides from its sensor: its azimuths (widened by `lateral` metres),
+// from its nearest point to `shadow_depth` behind its farthest, up to `shadow_above` over its
+// top. Other parts of the same object that the clustering cut off are in there (a car's roof set
+// back from its rear face, a truck's underside).
+class Shadow {
+ public:
+  Shadow(const Cluster& c, const Cloud& cloud, const Eigen::Vector3f& origin, const GrowthParams& d,
+         float lateral)
+      : origin_(origin.head<2>()), lateral_(lateral), top_(c.max.z() + static_cast<float>(d.shadow_above)) {
+    azimuth_ = azimuthOf(c.centroid.head<2>() - origin_);
+    for (int i : c.indices) {
+      const Eigen::Vector2f p = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>() - origin_;
+      halfWidth_ = std::max(halfWidth_, std::abs(angleFromCentre(p)));
+      nearest_ = std::min(nearest_, p.norm());
+      farthest_ = std::max(farthest_, p.norm());
+    }
+    farthest_ += static_cast<float>(d.shadow_depth);
+    nearest_ -= lateral;
+  }
+  bool contains(const Eigen::Vector3f& point) const {
+    if (point.z() > top_) return false;
+    const Eigen::Vector2f p = point.head<2>() - origin_;
+    const float range = p.norm();
+    return range >= nearest_ && range <= farthest_ &&
+           std::abs(angleFromCentre(p)) * range <= halfWidth_ * range + lateral_;
+  }
+
+ private:
+  static float azimuthOf(const Eigen::Vector2f& p) { return std::atan2(p.y(), p.x()); }
+  float angleFromCentre(const Eigen::Vector2f& p) const {
+    return std::remainder(azimuthOf(p) - azimuth_, 2.0f * static_cast<float>(M_PI));
+  }
+  Eigen::Vector2f origin_;
+  float lateral_, top_, azimuth_ = 0, halfWidth_ = 0, nearest_ = INFINITY, farthest_ = 0;
+};
+
+void markDynamic(Cluster& c, const Indices& points, FrameLabels& out) {
+  for (int i : points) {
+    out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
+    out.cluster[static_cast<std::size_t>(i)] = c.id;
+  }
+}
+
+}  // namespace
+
+void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, const GrowthFrame& fs,
+                         FrameLabels& out, float tolerance, const GrowthParams& params) {
+  std::vector<std::optional<Shadow>> shadows(clusters.size() - first);
+  auto shadowOf = [&](std::size_t k) -> const Shadow& {
+    auto& shadow = shadows[k - first];
+    if (!shadow) shadow.emplace(clusters[k], fs.cloud, fs.origin, params, tolerance);
+    return *shadow;
+  };
+  std::vector<std::size_t> owners;
+  for (std::size_t k = first; k < clusters.size(); ++k)
+    if (clusters[k].dynamic) owners.push_back(k);
+  for (std::size_t k = first; k < clusters.size(); ++k) {
+    Cluster& c = clusters[k];
+    if (c.dynamic) continue;
+    for (std::size_t owner : owners) {
+      if (clusters[owner].indices.size() <= c.indices.size()) continue;
+      const Shadow& shadow = shadowOf(owner);
+      const bool hidden = std::all_of(c.indices.begin(), c.indices.end(), [&](int i) {
+        return shadow.contains(fs.cloud[static_cast<std::size_t>(i)].getVector3fMap());
+      });
+      if (!hidden) continue;
+      c.dynamic = true;
+      c.part_of = clusters[owner].id;
+      c.rule = "in the shadow of a removed cluster";
+      c.reason = "removed: in the shadow of removed cluster " + std::to_string(clusters[owner].id) +
+                 ", part of the same object (its own evidence: " + c.reason + ")";
+      markDynamic(c, c.indices, out);
+      break;
+    }
+  }
+
+  const float minHeight = static_cast<float>(params.object_min_height);
+  const auto noise = static_cast<std::uint8_t>(PointLabel::Noise);
+  const auto ground = static_cast<std::uint8_t>(PointLabel::Ground);
+  for (std::size_t k = first; k < clusters.size(); ++k) {
+    Cluster& c = clusters[k];
+    if (!c.dynamic) continue;
+    const Shadow& shadow = shadowOf(k);
+    const Indices& core = c.indices;
+    std::vector<std::pair<int, PointLabel>> taken;
+    for (int i : fs.ground) {
+      if (out.labels[static_cast<std::size_t>(i)] != ground) continue;  // another object took it
+      const Eigen::Vector3f p = fs.cloud[static_cast<std::size_t>(i)].getVector3fMap();
+      const bool underneath =
+          p.x() >= c.min.x() && p.y() >= c.min.y() && p.x() <= c.max.x() && p.y() <= c.max.y();
+      if (!underneath) continue;
+      float height = INFINITY;
+      for (const auto& plane : fs.planes)
+        height = std::min(height, std::abs(plane.head<3>().dot(p) + plane[3]));
+      if (height >= minHeight) taken.emplace_back(i, PointLabel::Ground);
+    }
+    const Eigen::Vector3f lo = c.min.array() - tolerance, hi = c.max.array() + tolerance;
+    for (int i : fs.finite) {
+      if (out.labels[static_cast<std::size_t>(i)] != noise) continue;
+      const Eigen::Vector3f p = fs.cloud[static_cast<std::size_t>(i)].getVector3fMap();
+      if (shadow.contains(p)) {
+        taken.emplace_back(i, PointLabel::Noise);
+        continue;
+      }
+      if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any()) continue;
+      const bool beside = std::any_of(core.begin(), core.end(), [&](int j) {
+        return (fs.cloud[static_cast<std::size_t>(j)].getVector3fMap() - p).squaredNorm() <=
+               tolerance * tolerance;
+      });
+      if (beside) taken.emplace_back(i, PointLabel::Noise);
+    }
+    for (const auto& [i, before] : taken) {
+      out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
+      out.cluster[static_cast<std::size_t>(i)] = c.id;
+    }
+    c.taken_along.insert(c.taken_along.end(), taken.begin(), taken.end());
+    if (!taken.empty())
+      c.reason += "; " + std::to_string(taken.size()) + " ground or stray points taken along";
+  }
+}
+
+}  // namespace dor

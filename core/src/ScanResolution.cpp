@@ -1,0 +1,109 @@
+#include "dor/core/ScanResolution.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dor {
+namespace {
+
+constexpr double kDeg = M_PI / 180;
+constexpr float kMinRange = 5;  // m: nearer, the lasers' own offsets blur the beams' elevations
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+double ScanResolution::lineSpacingAt(double elevation) const {
+  if (beams.size() < 2) return elevation_rad;
+  const auto above = std::lower_bound(beams.begin(), beams.end(), elevation);
+  if (above == beams.begin()) return beams[1] - beams[0];
+  if (above == beams.end()) return beams.back() - beams[beams.size() - 2];
+  return *above - *(above - 1);
+}
+
+ScanResolution estimateResolution(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin) {
+  struct Ray {
+    double elevation, azimuth;
+  };
+  std::vector<Ray> rays;
+  rays.reserve(indices.size());
+  for (int i : indices) {
+    const Eigen::Vector3f d = cloud[static_cast<std::size_t>(i)].getVector3fMap() - origin;
+    const float horizontal = std::hypot(d.x(), d.y());
+    if (horizontal < kMinRange) continue;
+    rays.push_back({std::atan2(static_cast<double>(d.z()), horizontal), std::atan2(d.y(), d.x())});
+  }
+  ScanResolution fallback;
+  fallback.source = "default (too few points to estimate)";
+  if (rays.size() < 1000) return fallback;
+
+  // Azimuth step: along a thin band of elevation (one beam, or part of one where the lasers'
+  // offsets blur it), neighbouring points are one or more steps apart; dropouts only add larger
+  // gaps, so the lower quartile of the gaps is the step.
+  const double band = 0.02 * kDeg;
+  std::sort(rays.begin(), rays.end(), [&](const Ray& a, const Ray& b) {
+    const auto ba = std::floor(a.elevation / band), bb = std::floor(b.elevation / band);
+    return ba != bb ? ba < bb : a.azimuth < b.azimuth;
+  });
+  std::vector<double> gaps;
+  for (std::size_t k = 1; k < rays.size(); ++k)
+    if (std::floor(rays[k].elevation / band) == std::floor(rays[k - 1].elevation / band))
+      if (const double d = rays[k].azimuth - rays[k - 1].azimuth; d > 0.01 * kDeg && d < 2 * kDeg)
+        gaps.push_back(d);
+  if (gaps.size() < 500) return fallback;
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 4), gaps.end());
+  ScanResolution r;
+  r.azimuth_rad = gaps[gaps.size() / 4];
+
+  // Beam spacing: within one column of that width, neighbouring points are neighbouring beams.
+  std::sort(rays.begin(), rays.end(), [&](const Ray& a, const Ray& b) {
+    const auto ca = std::floor(a.azimuth / r.azimuth_rad), cb = std::floor(b.azimuth / r.azimuth_rad);
+    return ca != cb ? ca < cb : a.elevation < b.elevation;
+  });
+  gaps.clear();
+  for (std::size_t k = 1; k < rays.size(); ++k)
+    if (std::floor(rays[k].azimuth / r.azimuth_rad) == std::floor(rays[k - 1].azimuth / r.azimuth_rad))
+      if (const double d = rays[k].elevation - rays[k - 1].elevation; d > 0.08 * kDeg && d < 6 * kDeg)
+        gaps.push_back(d);
+  if (gaps.size() < 500) return fallback;
+  r.elevation_rad = median(gaps);
+
+  // The beam table, where the beams are sharp (each within 0.1 degrees): runs of elevations
+  // without a gap of 0.04 degrees.
+  std::sort(rays.begin(), rays.end(), [](const Ray& a, const Ray& b) { return a.elevation < b.elevation; });
+  const std::size_t minPoints = std::max<std::size_t>(50, rays.size() / 1000);
+  std::size_t inBeams = 0;
+  for (std::size_t begin = 0; begin < rays.size();) {
+    std::size_t end = begin + 1;
+    while (end < rays.size() && rays[end].elevation - rays[end - 1].elevation <= 0.04 * kDeg) ++end;
+    if (end - begin >= minPoints && rays[end - 1].elevation - rays[begin].elevation <= 0.1 * kDeg) {
+      r.beams.push_back(rays[begin + (end - begin) / 2].elevation);
+      inBeams += end - begin;
+    }
+    begin = end;
+  }
+  // Most points in sharp beams, or the blur would leave beams out of the table.
+  if (inBeams < rays.size() * 9 / 10) r.beams.clear();
+  r.source = "estimated from the data";
+  return r;
+}
+
+ScanResolution resolutionFor(const ScanResolution& estimate, const VisibilityParams& params) {
+  ScanResolution r = estimate;
+  if (params.image_azimuth_deg > 0) {
+    r.azimuth_rad = params.image_azimuth_deg * kDeg;
+    r.source = "parameters";
+  }
+  if (params.image_elevation_deg > 0) {
+    r.elevation_rad = params.image_elevation_deg * kDeg;
+    r.beams.clear();
+    r.source = "parameters";
+  }
+  return r;
+}
+
+}  // namespace dor

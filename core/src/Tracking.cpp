@@ -1,0 +1,295 @@
+#include "dor/core/Tracking.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "dor/core/PointIndex.hpp"
+
+namespace dor {
+namespace {
+
+Eigen::Vector3f centroidOf(const Cloud& cloud, const Indices& members) {
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  for (int i : members) sum += cloud[static_cast<std::size_t>(i)].getVector3fMap();
+  return sum / static_cast<float>(members.size());
+}
+
+// Spread across the main horizontal axis and its direction; spread < 0 for a cluster that is
+// not tracked at all (too few points, or larger than a vehicle: a facade).
+struct Shape {
+  float spread = -1;
+  Eigen::Vector2f minorAxis = Eigen::Vector2f::Zero();
+};
+
+Shape shapeOf(const Cloud& cloud, const Indices& members, const TrackingParams& params) {
+  if (static_cast<int>(members.size()) < params.min_points) return {};
+  Eigen::Vector2f lo = Eigen::Vector2f::Constant(INFINITY), hi = -lo, mean = Eigen::Vector2f::Zero();
+  for (int i : members) {
+    const Eigen::Vector2f p = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>();
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p), mean += p;
+  }
+  if ((hi - lo).maxCoeff() > params.max_extent) return {};
+  mean /= static_cast<float>(members.size());
+  Eigen::Matrix2f covariance = Eigen::Matrix2f::Zero();
+  for (int i : members) {
+    const Eigen::Vector2f d = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>() - mean;
+    covariance += d * d.transpose();
+  }
+  covariance /= static_cast<float>(members.size());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f> solver(covariance);
+  return {std::sqrt(std::max(0.f, solver.eigenvalues()(0))), solver.eigenvectors().col(0)};
+}
+
+}  // namespace
+
+ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
+                              const Indices& to, float inlierDistance, const TrackingParams& params) {
+  ClusterMotion best;
+  if (from.empty() || to.empty()) return best;
+  // An evenly strided sample is enough to register a rigid object and bounds the cost.
+  Indices sample;
+  const std::size_t stride =
+      std::max<std::size_t>(1, from.size() / static_cast<std::size_t>(params.registration_points));
+  for (std::size_t k = 0; k < from.size(); k += stride) sample.push_back(from[k]);
+  const PointIndex target(toCloud, to);
+  auto centroid = [](const Cloud& c, const Indices& idx) {
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    for (int i : idx) sum += c[static_cast<std::size_t>(i)].getVector3fMap();
+    return Eigen::Vector3f(sum / static_cast<float>(idx.size()));
+  };
+  auto align = [&](Eigen::Vector3f t) {
+    for (int iteration = 0; iteration < 15; ++iteration) {
+      // Wide correspondences first to reach the object, then tight ones to settle on it.
+      const auto gate = static_cast<float>(params.registration_gate * (iteration < 5 ? 1.0 : 0.4));
+      Eigen::Vector3f shift = Eigen::Vector3f::Zero();
+      int used = 0;
+      for (int i : sample) {
+        const Eigen::Vector3f p = fromCloud[static_cast<std::size_t>(i)].getVector3fMap() + t;
+        const PointIndex::Neighbour n = target.nearestWithin(p, gate);
+        if (n.index < 0) continue;
+        shift += toCloud[static_cast<std::size_t>(n.index)].getVector3fMap() - p;
+        ++used;
+      }
+      if (used == 0) break;
+      shift /= static_cast<float>(used);
+      t += shift;
+      if (shift.norm() < 1e-3f) break;
+    }
+    return t;
+  };
+  auto score = [&](const Eigen::Vector3f& t) {
+    ClusterMotion m;
+    m.translation = t;
+    double sum = 0;
+    int inliers = 0;
+    for (int i : sample) {
+      const PointIndex::Neighbour n =
+          target.nearestWithin(fromCloud[static_cast<std::size_t>(i)].getVector3fMap() + t, inlierDistance);
+      if (n.index < 0) continue;
+      sum += n.distance2;
+      ++inliers;
+    }
+    m.inlier_share = static_cast<double>(inliers) / static_cast<double>(sample.size());
+    m.rmse = inliers ? std::sqrt(sum / inliers) : 0;
+    return m;
+  };
+  // Staying put is the null hypothesis: a shift must align clearly more points than none does.
+  const ClusterMotion still = score(Eigen::Vector3f::Zero());
+  best = still;
+  for (const Eigen::Vector3f& start : {Eigen::Vector3f(Eigen::Vector3f::Zero()),
+                                       Eigen::Vector3f(centroid(toCloud, to) - centroid(fromCloud, from))}) {
+    const ClusterMotion moved = score(align(start));
+    const bool alignsMore =
+        moved.inlier_share > std::max(best.inlier_share, still.inlier_share + params.min_gain);
+    // A slow mover shifts by less than the inlier distance: staying put aligns its points too,
+    // only worse.
+    const bool alignsTighter = moved.inlier_share >= std::max(best.inlier_share, still.inlier_share) &&
+                               moved.rmse < 0.5 * still.rmse;
+    if (alignsMore || alignsTighter) best = moved;
+  }
+  return best;
+}
+
+std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const ClusteredFrame& other,
+                                        double maxShift, const ChangeParams& params) {
+  const TrackingParams& t = params.tracking;
+  std::vector<char> otherTrackable;
+  for (const auto& c : other.clusters) otherTrackable.push_back(shapeOf(other.cloud, c, t).spread >= 0);
+  std::vector<Eigen::Vector3f> theirs;
+  for (const auto& c : other.clusters) theirs.push_back(centroidOf(other.cloud, c));
+  // Which cluster of the other frame holds the points right where this cluster's points are.
+  Indices clustered;
+  for (const auto& c : other.clusters) clustered.insert(clustered.end(), c.begin(), c.end());
+  const PointIndex index(other.cloud, clustered);
+  std::vector<int> clusterOf(other.cloud.size(), -1);
+  for (std::size_t j = 0; j < other.clusters.size(); ++j)
+    for (int i : other.clusters[j]) clusterOf[static_cast<std::size_t>(i)] = static_cast<int>(j);
+  const auto tolerance = static_cast<float>(params.visibility.match_tolerance);
+  // The cluster holding at least half of the members' points within the match tolerance.
+  auto inPlacePartner = [&](const Indices& members) {
+    std::map<int, int> votes;
+    for (int i : members) {
+      const PointIndex::Neighbour n =
+          index.nearestWithin(self.cloud[static_cast<std::size_t>(i)].getVector3fMap(), tolerance);
+      if (n.index >= 0) ++votes[clusterOf[static_cast<std::size_t>(n.index)]];
+    }
+    int best = -1, bestVotes = 0;
+    for (const auto& [j, n] : votes)
+      if (n > bestVotes) best = j, bestVotes = n;
+    return 2 * bestVotes >= static_cast<int>(members.size()) ? best : -1;
+  };
+  std::vector<ClusterTrack> tracks(self.clusters.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, self.clusters.size()), [&](const auto& range) {
+    for (std::size_t k = range.begin(); k < range.end(); ++k) {
+      const Indices& members = self.clusters[k];
+      const Shape shape = shapeOf(self.cloud, members, t);
+      if (shape.spread < 0) continue;
+      ClusterTrack& track = tracks[k];
+      track.centroid = centroidOf(self.cloud, members);
+      const Eigen::Vector3f& mine = track.centroid;
+      if (shape.spread < t.min_thickness) track.face_normal = shape.minorAxis;
+      // Mostly still in place: register against what is there (an object sliding along itself,
+      // or the same object clustered differently); otherwise the nearest similar cluster.
+      track.partner = inPlacePartner(members);
+      if (track.partner < 0) {
+        double best = maxShift;
+        for (std::size_t j = 0; j < other.clusters.size(); ++j) {
+          if (!otherTrackable[j]) continue;
+          const double ratio =
+              static_cast<double>(other.clusters[j].size()) / static_cast<double>(members.size());
+          const double distance = (theirs[j] - mine).norm();
+          if (ratio * t.max_size_ratio < 1 || ratio > t.max_size_ratio || distance >= best) continue;
+          best = distance;
+          track.partner = static_cast<int>(j);
+        }
+      }
+      if (track.partner < 0) continue;
+      // Far away the samples are sparse: a point aligns when it is within the spacing of the
+      // scan lines there.
+      const Eigen::Vector3f d = mine - self.origin;
+      const double elevation = std::atan2(d.z(), d.head<2>().norm());
+      const auto inlierDistance = static_cast<float>(
+          std::max(t.min_inlier_distance, d.norm() * self.resolution.lineSpacingAt(elevation)));
+      track.motion =
+          registerCluster(self.cloud, members, other.cloud,
+                          other.clusters[static_cast<std::size_t>(track.partner)], inlierDistance, t);
+    }
+  });
+  return tracks;
+}
+
+bool mutualPartner(const std::vector<ClusterTrack>& self, const std::vector<ClusterTrack>& other,
+                   std::size_t k) {
+  const int j = self[k].partner;
+  return j >= 0 && other[static_cast<std::size_t>(j)].partner == static_cast<int>(k);
+}
+
+BackgroundMotion backgroundMotion(const std::vector<ClusterTrack>& a, const std::vector<ClusterTrack>& b) {
+  std::vector<Eigen::Vector2f> shifts;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (mutualPartner(a, b, k)) shifts.push_back(a[k].motion.translation.head<2>());
+  for (std::size_t k = 0; k < b.size(); ++k)
+    if (mutualPartner(b, a, k)) shifts.push_back(-b[k].motion.translation.head<2>());
+  BackgroundMotion m;
+  if (shifts.empty()) return m;
+  auto median = [](std::vector<float> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  std::vector<float> values(shifts.size());
+  for (int d = 0; d < 2; ++d) {
+    for (std::size_t i = 0; i < shifts.size(); ++i) values[i] = shifts[i][d];
+    m.shift[d] = median(values);
+  }
+  for (std::size_t i = 0; i < shifts.size(); ++i) values[i] = (shifts[i] - m.shift).norm();
+  m.spread = median(values);
+  return m;
+}
+
+Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const std::vector<ClusterTrack>& b,
+                                     double scale) {
+  // Where each such cluster of A is in B (in A's frame, `from`) and where it is in A (`to`).
+  std::vector<Eigen::Vector2d> from, to;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (!mutualPartner(a, b, k)) continue;
+    const Eigen::Vector2d forward = a[k].motion.translation.head<2>().cast<double>();
+    const Eigen::Vector2d backward =
+        b[static_cast<std::size_t>(a[k].partner)].motion.translation.head<2>().cast<double>();
+    if ((forward + backward).norm() > std::max(0.5 * forward.norm(), scale)) continue;
+    to.push_back(a[k].centroid.head<2>().cast<double>());
+    from.push_back(to.back() + forward);
+  }
+  Eigen::Matrix4d correction = Eigen::Matrix4d::Identity();
+  if (from.size() < 3) return correction;
+  // Start from the median shift, then reweight: clusters far from the fit (movers) fade out.
+  std::vector<double> dx, dy;
+  for (std::size_t i = 0; i < from.size(); ++i)
+    dx.push_back(to[i].x() - from[i].x()), dy.push_back(to[i].y() - from[i].y());
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  Eigen::Rotation2Dd rotation(0.0);
+  Eigen::Vector2d shift(median(dx), median(dy));
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    // Annealed: wide first to settle among the clusters, then tighter to leave the movers out.
+    const double width = scale * std::max(0.25, std::pow(0.7, iteration));
+    double total = 0;
+    Eigen::Vector2d meanFrom = Eigen::Vector2d::Zero(), meanTo = Eigen::Vector2d::Zero();
+    std::vector<double> w(from.size());
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      const double r2 = (rotation * from[i] + shift - to[i]).squaredNorm();
+      w[i] = width * width / (width * width + r2);  // Geman-McClure
+      total += w[i];
+      meanFrom += w[i] * from[i];
+      meanTo += w[i] * to[i];
+    }
+    meanFrom /= total;
+    meanTo /= total;
+    double sin = 0, cos = 0;
+    for (std::size_t i = 0; i < from.size(); ++i) {
+      const Eigen::Vector2d p = from[i] - meanFrom, q = to[i] - meanTo;
+      cos += w[i] * p.dot(q);
+      sin += w[i] * (p.x() * q.y() - p.y() * q.x());
+    }
+    // Too few clusters to tell a turn from noise: the shift alone.
+    if (from.size() >= 8) rotation = Eigen::Rotation2Dd(std::atan2(sin, cos));
+    shift = meanTo - rotation * meanFrom;
+  }
+  correction.topLeftCorner<2, 2>() = rotation.toRotationMatrix();
+  correction.block<2, 1>(0, 3) = shift;
+  return correction;
+}
+
+SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
+                        const Eigen::Vector3f& translation, float tolerance) {
+  SweptPoints swept;
+  if (translation.norm() <= tolerance) return swept;
+  Cloud moved;
+  moved.reserve(members.size());
+  for (int i : members) {
+    Point p = cloud[static_cast<std::size_t>(i)];
+    p.getVector3fMap() += translation;
+    moved.push_back(p);
+  }
+  Indices all(members.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+  const PointIndex index(moved, all);
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    if (evidence[k] != Evidence::Matched && evidence[k] != Evidence::Vacated) continue;
+    if (index.nearestWithin(cloud[static_cast<std::size_t>(members[k])].getVector3fMap(), tolerance).index >=
+        0)
+      continue;
+    ++swept.observed;
+    swept.vacated += evidence[k] == Evidence::Vacated;
+  }
+  return swept;
+}
+
+}  // namespace dor
