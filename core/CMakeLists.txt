@@ -12,7 +12,11 @@ add_library(dor_core STATIC
   src/FastStages.cpp
   src/EgoMotion.cpp
   src/PointIndex.cpp
+  src/ScanSequence.cpp
+  src/VoxelMap.cpp
+  src/SequenceCleaner.cpp
+  src/MapEvaluation.cpp
 )
 target_include_directories(dor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(dor_core PRIVATE ${DOR_WARNINGS})
-target_link_libraries(dor_core PUBLIC Eigen3::Eigen dor_pcl nlohmann_json::nlohmann_json nanoflann::nanoflann Threads::Threads)
+target_link_libraries(dor_core PUBLIC Eigen3::Eigen dor_pcl nlohmann_json::nlohmann_json nanoflann::nanoflann Threads::Threads TBB::tbb)

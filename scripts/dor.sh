@@ -14,7 +14,9 @@ jobs=${JOBS:-$(nproc)}
 packages=(
   cmake make g++ pkg-config
   libeigen3-dev libpcl-dev libvtk9-qt-dev qtbase5-dev
-  nlohmann-json3-dev libnanoflann-dev libcli11-dev libgtest-dev libbenchmark-dev
+  nlohmann-json3-dev libnanoflann-dev libcli11-dev libtbb-dev libgtest-dev libbenchmark-dev
+  librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev libtf2-msgs-dev
+  slurm-wlm munge
   xvfb xauth libgl1-mesa-dri
 )
 

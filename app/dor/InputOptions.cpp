@@ -7,7 +7,8 @@ void InputOptions::addTo(CLI::App& app) {
   app.add_option("--a", spec.a, "frame A (t1): .bin, .pcd or .ply");
   app.add_option("--b", spec.b, "frame B (t2): .bin, .pcd or .ply");
   app.add_option("--kitti", spec.kitti, "KITTI-style sequence folder (velodyne/, poses.txt, calib.txt)");
-  app.add_option("--pair", pair, "scan indices I J of the sequence")->expected(2);
+  bag.addBagOptions(app);
+  app.add_option("--pair", pair, "scan indices I J of the sequence (--kitti or --bag)")->expected(2);
   app.add_option("--pose-b-to-a", spec.pose_b_to_a,
                  "text file with the 3x4 or 4x4 row-major transform that maps B into A");
   app.add_option("--sensor-origin", sensorOrigin, "sensor origin X,Y,Z (m) in each frame's coordinates");
@@ -31,13 +32,17 @@ dor::InputSpec InputOptions::resolve() const {
               : align == "off"  ? dor::InputSpec::Align::Off
                                 : dor::InputSpec::Align::Auto;
   out.viewpoint = viewpoint == "origin" ? dor::InputSpec::Viewpoint::Origin : dor::InputSpec::Viewpoint::Pose;
+  if (!bag.bag.empty()) {
+    if (!spec.kitti.empty()) throw std::runtime_error("give either --kitti or --bag, not both");
+    out.sequence = bag.open();
+  }
   if (!pair.empty()) {
-    if (spec.kitti.empty()) throw std::runtime_error("--pair needs --kitti");
+    if (!out.sequence && spec.kitti.empty()) throw std::runtime_error("--pair needs --kitti or --bag");
     out.index_a = pair[0];
     out.index_b = pair[1];
   }
-  if (spec.kitti.empty() && (spec.a.empty() || spec.b.empty()))
-    throw std::runtime_error("give --a and --b, or --kitti DIR --pair I J");
+  if (!out.sequence && spec.kitti.empty() && (spec.a.empty() || spec.b.empty()))
+    throw std::runtime_error("give --a and --b, --kitti DIR --pair I J, or --bag FILE --topic T --pair I J");
   if (!sensorOrigin.empty()) {
     std::string text = sensorOrigin;
     for (char& c : text)

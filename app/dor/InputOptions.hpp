@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "SequenceOptions.hpp"
 #include "dor/core/Inputs.hpp"
 #include "dor/core/Params.hpp"
 
@@ -16,6 +17,7 @@ struct InputOptions {
   std::optional<double> timeA, timeB;
   std::string align = "auto";
   std::string viewpoint = "pose";
+  SequenceOptions bag;  // --bag, --topic, --pose-topic (scans addressed by --pair)
 
   void addTo(CLI::App& app);
   // Checks the combination and fills `spec`; throws std::runtime_error on a bad one.

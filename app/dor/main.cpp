@@ -7,6 +7,7 @@ int main(int argc, char** argv) {
   CLI::App app{"DOR: removes moving objects from a pair of LiDAR frames"};
   app.require_subcommand(1);
   addRunCommand(app);
+  addCleanCommand(app);
   addEvalCommand(app);
   addParamsCommand(app);
 #ifdef DOR_HAVE_DEMO

@@ -5,8 +5,13 @@ add_executable(dor-gui
   main.cpp
   Headless.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../dor/InputOptions.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../dor/SequenceOptions.cpp
 )
 target_include_directories(dor-gui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../dor)
 target_compile_options(dor-gui PRIVATE ${DOR_WARNINGS})
 target_link_libraries(dor-gui PRIVATE dor_ui dor_core CLI11::CLI11)
+if(TARGET dor_bag)
+  target_link_libraries(dor-gui PRIVATE dor_bag)
+  target_compile_definitions(dor-gui PRIVATE DOR_HAVE_BAG)
+endif()
 vtk_module_autoinit(TARGETS dor-gui MODULES ${VTK_LIBRARIES})

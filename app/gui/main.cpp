@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   headless.hasInputs = !inputs.spec.a.empty() || !inputs.spec.b.empty() || !inputs.spec.kitti.empty() ||
+                       inputs.bag.given() ||
                        !inputs.pair.empty() || !inputs.spec.pose_b_to_a.empty() ||
                        !inputs.sensorOrigin.empty();
   if (headlessMode) return runHeadless(headless);

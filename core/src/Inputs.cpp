@@ -4,7 +4,6 @@
 #include <stdexcept>
 
 #include "dor/core/EgoMotion.hpp"
-#include "dor/core/Kitti.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/Transforms.hpp"
 
@@ -13,17 +12,16 @@ namespace dor {
 FramePair loadFramePair(const InputSpec& spec) {
   FramePair pair;
   auto& how = pair.transform;
-  std::optional<KittiSequence> sequence;
-  if (!spec.kitti.empty()) {
+  auto sequence = spec.sequence;
+  if (!spec.kitti.empty() && !sequence) sequence = openKittiScans(spec.kitti);
+  std::optional<Eigen::Matrix4d> poseA, poseB;
+  if (sequence) {
     if (!spec.a.empty() || !spec.b.empty())
-      throw std::runtime_error("give either a sequence folder or two files, not both");
-    sequence = openKittiSequence(spec.kitti);
-    pair.a = readKittiBin(sequence->scanPath(spec.index_a));
-    pair.b = readKittiBin(sequence->scanPath(spec.index_b));
-    if (sequence->times.size() > std::max(spec.index_a, spec.index_b)) {
-      pair.a.timestamp = sequence->times[spec.index_a];
-      pair.b.timestamp = sequence->times[spec.index_b];
-    }
+      throw std::runtime_error("give either a sequence or two files, not both");
+    pair.a = sequence->readScan(spec.index_a);
+    pair.b = sequence->readScan(spec.index_b);
+    poseA = sequence->pose(spec.index_a);
+    poseB = sequence->pose(spec.index_b);
   } else {
     if (spec.a.empty() || spec.b.empty()) throw std::runtime_error("two input frames are needed (A and B)");
     pair.a = readFrame(spec.a);
@@ -53,8 +51,8 @@ FramePair loadFramePair(const InputSpec& spec) {
     pair.a.timestamp = ta;
     pair.b.timestamp = tb;
     how.source = "IMU";
-  } else if (sequence && sequence->hasPoses()) {
-    pair.b_to_a = sequence->transform(spec.index_a, spec.index_b);
+  } else if (poseA && poseB) {
+    pair.b_to_a = poseA->inverse() * *poseB;
     how.source = "sequence poses";
   } else if (pair.a.viewpoint && pair.b.viewpoint) {
     pair.b_to_a = pair.a.viewpoint->inverse() * *pair.b.viewpoint;

@@ -4,3 +4,15 @@ target_compile_definitions(dor_cli_tests PRIVATE DOR_BIN="$<TARGET_FILE:dor>" DO
 target_link_libraries(dor_cli_tests PRIVATE dor_core GTest::gtest_main)
 add_dependencies(dor_cli_tests dor)
 gtest_discover_tests(dor_cli_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(dor_clean_cli_tests CleanCliTest.cpp)
+target_compile_options(dor_clean_cli_tests PRIVATE ${DOR_WARNINGS})
+target_compile_definitions(dor_clean_cli_tests PRIVATE DOR_BIN="$<TARGET_FILE:dor>"
+                                                   DOR_TEST_DRIVE="${CMAKE_CURRENT_BINARY_DIR}/clean_drive")
+target_link_libraries(dor_clean_cli_tests PRIVATE dor_core dor_sim GTest::gtest_main)
+if(TARGET dor_bag)
+  target_link_libraries(dor_clean_cli_tests PRIVATE dor_ros)
+  target_compile_definitions(dor_clean_cli_tests PRIVATE DOR_HAVE_BAG)
+endif()
+add_dependencies(dor_clean_cli_tests dor)
+gtest_discover_tests(dor_clean_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -9,28 +9,13 @@
 #include <nlohmann/json.hpp>
 #include <random>
 
+#include "RunDor.hpp"
 #include "dor/core/Params.hpp"
 #include "dor/core/PointCloudIO.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
-
-struct Run {
-  int code = -1;
-  std::string out;  // stdout and stderr
-};
-
-Run runDor(const std::string& args) {
-  Run r;
-  const std::string command = std::string(DOR_BIN) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::array<char, 4096> buffer{};
-  while (fgets(buffer.data(), buffer.size(), pipe)) r.out += buffer.data();
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 struct TempDir {
   fs::path path = fs::temp_directory_path() / ("dor_cli_" + std::to_string(std::random_device{}()));

@@ -8,6 +8,8 @@ add_executable(dor_core_tests
   KittiEndToEndTest.cpp
   SceneAccuracyTest.cpp
   FastStagesTest.cpp
+  SequenceCleanerTest.cpp
+  VoxelMapTest.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/EgoMotionTest.cpp)
   target_sources(dor_core_tests PRIVATE EgoMotionTest.cpp)

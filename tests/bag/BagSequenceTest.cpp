@@ -1,0 +1,218 @@
+#include "dor/bag/BagSequence.hpp"
+
+#include <gtest/gtest.h>
+#include <tbb/parallel_for.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "../sim/SimTestUtil.hpp"
+#include "BagWriter.hpp"
+
+namespace dor::bag {
+namespace {
+
+using sim::test::TempDir;
+
+const sim::GeneratedSequence& sequence() {
+  static const sim::GeneratedSequence s = [] {
+    sim::SceneConfig config;
+    config.frames = 4;
+    config.lidar.points_scale = 0.1;
+    return sim::generateSequence(config);
+  }();
+  return s;
+}
+
+const std::string& bagFile() {
+  static TempDir dir("bag");
+  static const std::string file = [] {
+    const std::string path = (dir.path() / "drive.bag").string();
+    test::writeBag(sequence(), path);
+    return path;
+  }();
+  return file;
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// A bag holding one cloud on /points, with the layout that `edit` gives it.
+std::string bagWithCloud(const TempDir& dir, const std::function<void(sensor_msgs::PointCloud2&)>& edit) {
+  auto cloud = test::pointCloud(sequence().frames[0].frame, test::kStartTime, 0);
+  edit(cloud);
+  const std::string path = (dir.path() / "layout.bag").string();
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  bag.write("/points", ros::Time(test::kStartTime), cloud);
+  bag.close();
+  return path;
+}
+
+TEST(BagSequence, ListsTopics) {
+  const auto topics = listTopics(bagFile());
+  ASSERT_EQ(topics.size(), 4u);
+  EXPECT_EQ(topics[0].name, "/odom");
+  EXPECT_EQ(topics[0].type, "nav_msgs/Odometry");
+  EXPECT_EQ(topics[1].name, "/points");
+  EXPECT_EQ(topics[1].type, "sensor_msgs/PointCloud2");
+  EXPECT_EQ(topics[1].messages, 4u);
+  EXPECT_EQ(topics[3].name, "/tf_static");
+}
+
+TEST(BagSequence, ReadsTheScansAsWritten) {
+  const auto scans = openBagSequence(bagFile(), "/points");
+  ASSERT_EQ(scans->size(), 4u);
+  EXPECT_EQ(scans->scanName(2), "000002");
+  EXPECT_EQ(scans->source(), bagFile());
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Frame scan = scans->readScan(i);
+    const Cloud& expected = *sequence().frames[i].frame.cloud;
+    ASSERT_EQ(scan.size(), expected.size());
+    EXPECT_TRUE(scan.has_intensity);
+    for (std::size_t p = 0; p < scan.size(); p += 97) {
+      EXPECT_EQ((*scan.cloud)[p].x, expected[p].x);
+      EXPECT_EQ((*scan.cloud)[p].z, expected[p].z);
+      EXPECT_EQ((*scan.cloud)[p].intensity, expected[p].intensity);
+    }
+    // The header stamp, not the record time 20 ms later.
+    EXPECT_NEAR(*scan.timestamp, test::kStartTime + sequence().frames[i].time, 1e-6);
+    EXPECT_NEAR(*scans->time(i), *scan.timestamp, 1e-9);
+    EXPECT_FALSE(scans->pose(i));  // no pose topic
+  }
+  EXPECT_NE(errorOf([&] { scans->readScan(4); }).find("no scan 4"), std::string::npos);
+}
+
+TEST(BagSequence, PosesFromOdometryOrTfGiveTheLidarsMotion) {
+  for (const char* topic : {"/odom", "/tf"}) {
+    const auto scans = openBagSequence(bagFile(), "/points", topic);
+    for (int i = 1; i < 4; ++i) {
+      const Eigen::Matrix4d bToA = scans->pose(0)->inverse() * *scans->pose(static_cast<std::size_t>(i));
+      EXPECT_TRUE(bToA.isApprox(sequence().transformBToA(0, i), 1e-9)) << topic << " scan " << i << "\n"
+                                                                       << bToA;
+    }
+  }
+}
+
+TEST(BagSequence, ReadsFromSeveralThreads) {
+  const auto scans = openBagSequence(bagFile(), "/points", "/odom");
+  std::vector<std::size_t> sizes(16);
+  tbb::parallel_for(std::size_t{0}, sizes.size(), [&](std::size_t k) {
+    const Frame scan = scans->readScan(k % 4);
+    sizes[k] = scan.size() + (scans->pose(k % 4) ? 0 : 1);
+  });
+  for (std::size_t k = 0; k < sizes.size(); ++k) EXPECT_EQ(sizes[k], sequence().frames[k % 4].frame.size());
+}
+
+TEST(BagSequence, ScansOutsideThePosesHaveNone) {
+  TempDir dir("bag_late");
+  const std::string path = (dir.path() / "late.bag").string();
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    for (int i = 0; i < 3; ++i) {
+      const double stamp = test::kStartTime + 0.1 * i;
+      bag.write("/points", ros::Time(stamp), test::pointCloud(sequence().frames[0].frame, stamp, 0));
+      if (i == 0) continue;  // the odometry starts late
+      nav_msgs::Odometry odometry;
+      odometry.header.stamp = ros::Time(stamp);
+      odometry.header.frame_id = "odom";
+      odometry.child_frame_id = "velodyne";
+      odometry.pose.pose.orientation.w = 1;
+      bag.write("/odom", ros::Time(stamp), odometry);
+    }
+  }
+  const auto scans = openBagSequence(path, "/points", "/odom");
+  EXPECT_FALSE(scans->pose(0));
+  EXPECT_TRUE(scans->pose(1));
+  EXPECT_TRUE(scans->pose(2));
+}
+
+TEST(BagSequence, NamesTheProblem) {
+  TempDir dir("bag_errors");
+  const auto missing = errorOf([] { openBagSequence(bagFile(), "/velodyne_points"); });
+  EXPECT_NE(missing.find("no topic '/velodyne_points'"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("/points (sensor_msgs/PointCloud2)"), std::string::npos) << missing;
+  const auto wrongType = errorOf([] { openBagSequence(bagFile(), "/odom"); });
+  EXPECT_NE(wrongType.find("/odom is nav_msgs/Odometry, not sensor_msgs/PointCloud2"), std::string::npos)
+      << wrongType;
+  const auto wrongPose = errorOf([] { openBagSequence(bagFile(), "/points", "/points"); });
+  EXPECT_NE(wrongPose.find("pose topic /points is sensor_msgs/PointCloud2"), std::string::npos) << wrongPose;
+  const std::string notABag = (dir.path() / "scan.bag").string();
+  std::ofstream(notABag) << "not a bag";
+  const auto unreadable = errorOf([&] { openBagSequence(notABag, "/points"); });
+  EXPECT_EQ(unreadable.rfind(notABag + ": not a readable ROS 1 bag", 0), 0u) << unreadable;
+}
+
+TEST(BagSequence, RejectsLayoutsItCannotReadNamingTheFields) {
+  TempDir dir("bag_layouts");
+  const auto readError = [&](const std::function<void(sensor_msgs::PointCloud2&)>& edit) {
+    const auto path = bagWithCloud(dir, edit);
+    return errorOf([&] { openBagSequence(path, "/points")->readScan(0); });
+  };
+  using F = sensor_msgs::PointField;
+  const auto integerX = readError([](auto& c) { c.fields[0].datatype = F::INT16; });
+  EXPECT_NE(integerX.find("'x' is int16, not float32 or float64"), std::string::npos) << integerX;
+  EXPECT_NE(integerX.find("fields x:int16@0 y:float32@4 z:float32@8 intensity:float32@12 ring:uint16@16"),
+            std::string::npos)
+      << integerX;
+  EXPECT_NE(integerX.find(" #0: "), std::string::npos) << integerX;
+  const auto noZ = readError([](auto& c) { c.fields.erase(c.fields.begin() + 2); });
+  EXPECT_NE(noZ.find("no 'z' field"), std::string::npos) << noZ;
+  const auto bigEndian = readError([](auto& c) { c.is_bigendian = true; });
+  EXPECT_NE(bigEndian.find("big-endian"), std::string::npos) << bigEndian;
+  const auto short_ = readError([](auto& c) { c.data.resize(c.data.size() / 2); });
+  EXPECT_NE(short_.find("data bytes"), std::string::npos) << short_;
+  const auto past = readError([](auto& c) { c.fields[3].offset = 20; });
+  EXPECT_NE(past.find("'intensity' reaches past the point step"), std::string::npos) << past;
+}
+
+TEST(BagSequence, ReadsDoublePrecisionAndOrganisedClouds) {
+  TempDir dir("bag_organised");
+  const Cloud& expected = *sequence().frames[0].frame.cloud;
+  // float64 x y z, uint8 intensity, 2 rows with padding at the end of each.
+  const auto path = bagWithCloud(dir, [&](sensor_msgs::PointCloud2& c) {
+    using F = sensor_msgs::PointField;
+    const std::uint32_t half = static_cast<std::uint32_t>(expected.size() / 2);
+    c.fields.clear();
+    for (std::uint32_t a = 0; a < 3; ++a) {
+      F f;
+      f.name = std::string(1, static_cast<char>('x' + a));
+      f.offset = 8 * a;
+      f.datatype = F::FLOAT64;
+      f.count = 1;
+      c.fields.push_back(f);
+    }
+    F intensity;
+    intensity.name = "intensity";
+    intensity.offset = 24;
+    intensity.datatype = F::UINT8;
+    intensity.count = 1;
+    c.fields.push_back(intensity);
+    c.point_step = 25;
+    c.width = half;
+    c.height = 2;
+    c.row_step = half * c.point_step + 7;
+    c.data.assign(static_cast<std::size_t>(c.row_step) * 2, 0);
+    for (std::uint32_t i = 0; i < 2 * half; ++i) {
+      std::uint8_t* out = c.data.data() + (i / half) * c.row_step + (i % half) * c.point_step;
+      const double xyz[3] = {expected[i].x, expected[i].y, expected[i].z};
+      std::memcpy(out, xyz, 24);
+      out[24] = static_cast<std::uint8_t>(i % 200);
+    }
+  });
+  const Frame scan = openBagSequence(path, "/points")->readScan(0);
+  ASSERT_EQ(scan.size(), expected.size() / 2 * 2);
+  for (std::size_t i = 0; i < scan.size(); i += 101) {
+    EXPECT_EQ((*scan.cloud)[i].x, expected[i].x);
+    EXPECT_EQ((*scan.cloud)[i].y, expected[i].y);
+    EXPECT_EQ((*scan.cloud)[i].intensity, static_cast<float>(i % 200));
+  }
+}
+
+}  // namespace
+}  // namespace dor::bag
