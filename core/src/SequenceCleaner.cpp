@@ -152,7 +152,7 @@ ScanRecord cleanScan(const std::shared_ptr<const ScanSequence>& sequence, const 
   spec.sequence = sequence;
   spec.index_a = scan;
   spec.index_b = record.neighbour;
-  const FramePair pair = loadFramePair(spec);
+  const FramePair pair = loadFramePair(spec, params.align);
   record.stages.push_back({"load", msSince(start), pair.a.size(), pair.b.size()});
 
   CancelOnly cancel(observer);
