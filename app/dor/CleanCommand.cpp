@@ -21,6 +21,7 @@ struct CleanArgs {
   std::optional<std::size_t> to;
   std::size_t gap = 1;
   double mapVoxel = 0.1;
+  std::optional<double> mapVote;
 };
 
 std::string clockTime(double seconds) {
@@ -83,9 +84,9 @@ void printThroughput(const dor::CleanSummary& summary, double seconds) {
   std::cout << "\n";
 }
 
-void merge(const std::string& out) {
+void merge(const std::string& out, const CleanArgs& args) {
   const auto input = SequenceOptions::fromJson(dor::readCleanOptions(out).input);
-  const auto summary = dor::mergeCleanedSequence(input.open(), out);
+  const auto summary = dor::mergeCleanedSequence(input.open(), out, {args.mapVote});
   for (const auto& w : summary.warnings) std::cerr << "dor clean: warning: " << w << "\n";
   std::cout << "dor clean: merged " << summary.scans << " scans: map.pcd " << summary.map_points
             << " points, dynamic_map.pcd " << summary.dynamic_map_points << " points, report.json in " << out
@@ -95,8 +96,8 @@ void merge(const std::string& out) {
 void run(const CleanArgs& args) {
   if (!args.merge.empty()) {
     if (args.input.given() || !args.out.empty())
-      throw std::runtime_error("--merge OUT takes no other options: the run's own are in OUT/clean.json");
-    merge(args.merge);
+      throw std::runtime_error("--merge OUT takes no input or --out: the run's own are in OUT/clean.json");
+    merge(args.merge, args);
     return;
   }
   const auto sequence = args.input.open();
@@ -108,6 +109,9 @@ void run(const CleanArgs& args) {
   options.gap = args.gap;
   options.map_voxel = args.mapVoxel;
   options.shard = dor::parseShard(args.shard);
+  if (options.shard.count > 1 && args.mapVote)
+    throw std::runtime_error(
+        "--map-vote shapes the map, which the merge builds: give it to dor clean --merge");
   options.input = args.input.toJson();
 
   ProgressPrinter progress;
@@ -123,7 +127,7 @@ void run(const CleanArgs& args) {
   for (const auto& r : summary.records)
     for (const auto& w : r.warnings) std::cerr << "dor clean: warning: scan " << r.name << ": " << w << "\n";
   if (options.shard.count == 1)
-    merge(args.out);
+    merge(args.out, args);
   else
     std::cout << "dor clean: shard " << args.shard << " done; once every shard is, run: dor clean --merge "
               << args.out << "\n";
@@ -146,6 +150,9 @@ void addCleanCommand(CLI::App& app) {
   cmd->add_option("--params", args->paramsFile, "parameter JSON (see `dor params`)");
   cmd->add_option("--map-voxel", args->mapVoxel, "voxel edge of map.pcd and dynamic_map.pcd (m)")
       ->capture_default_str();
+  cmd->add_option("--map-vote", args->mapVote,
+                  "leave out of map.pcd the voxels where at least this share of the points, over all "
+                  "scans, were removed (0-1; default: keep every scan's static points)");
   cmd->add_option("--shard", args->shard, "K/N: clean every N-th scan from the K-th (then --merge)")
       ->capture_default_str();
   cmd->add_option("--merge", args->merge,

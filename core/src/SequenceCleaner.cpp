@@ -215,7 +215,8 @@ void resolveRange(CleanOptions& options, const ScanSequence& sequence) {
 }
 
 nlohmann::json mergedReport(const CleanOptions& options, const PipelineParams& params,
-                            const std::vector<ScanRecord>& records, const MergeSummary& merged) {
+                            const std::vector<ScanRecord>& records, const MergeSummary& merged,
+                            std::optional<double> vote) {
   nlohmann::json report = configJson(options, params);
   std::size_t labelled[4] = {0, 0, 0, 0};
   std::size_t points = 0, kept = 0, withWarnings = 0;
@@ -254,6 +255,7 @@ nlohmann::json mergedReport(const CleanOptions& options, const PipelineParams& p
                       {"stages", stageTimes},
                       {"total_ms", total}};
   report["map"] = {{"file", "map.pcd"}, {"points", merged.map_points}};
+  if (vote) report["map"]["vote"] = *vote;
   report["dynamic_map"] = {{"file", "dynamic_map.pcd"}, {"points", merged.dynamic_map_points}};
   report["warnings"] = merged.warnings;
   report["scans"] = scans;
@@ -387,8 +389,10 @@ PipelineParams readCleanParams(const std::string& out) {
   }
 }
 
-MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& sequence,
-                                  const std::string& out) {
+MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& sequence, const std::string& out,
+                                  const MergeOptions& merge) {
+  if (merge.map_vote && !(*merge.map_vote > 0 && *merge.map_vote <= 1))
+    throw std::invalid_argument("--map-vote must lie in (0, 1], not " + std::to_string(*merge.map_vote));
   const Layout layout{out};
   const CleanOptions options = readCleanOptions(out);
   const PipelineParams params = readCleanParams(out);
@@ -451,7 +455,12 @@ MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& seq
               staticMap.add(*split.kept, split.toMap);
               dynamicMap.add(*split.removed, split.toMap);
             }));
-    const auto staticCloud = staticMap.cloud(), dynamicCloud = dynamicMap.cloud();
+    const auto voted = [&](const VoxelKey& voxel, std::uint32_t kept) {
+      const double removed = dynamicMap.count(voxel);
+      return removed < *merge.map_vote * (removed + kept);
+    };
+    const auto staticCloud = merge.map_vote ? staticMap.cloud(voted) : staticMap.cloud();
+    const auto dynamicCloud = dynamicMap.cloud();
     writePcd((layout.out / "map.pcd").string(), *staticCloud);
     writePcd((layout.out / "dynamic_map.pcd").string(), *dynamicCloud);
     summary.map_points = staticCloud->size();
@@ -461,7 +470,7 @@ MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& seq
                                ": no pose for every scan; map.pcd and dynamic_map.pcd need them and were "
                                "not written");
   }
-  writeJson(layout.out / "report.json", mergedReport(options, params, records, summary));
+  writeJson(layout.out / "report.json", mergedReport(options, params, records, summary, merge.map_vote));
   return summary;
 }
 

@@ -40,10 +40,16 @@ void VoxelMap::add(const Cloud& cloud, const Eigen::Matrix4d& toMap) {
   }
 }
 
-Cloud::Ptr VoxelMap::cloud() const {
+std::uint32_t VoxelMap::count(const VoxelKey& voxel) const {
+  const auto found = voxels_.find(voxel);
+  return found == voxels_.end() ? 0 : found->second.count;
+}
+
+Cloud::Ptr VoxelMap::cloud(const std::function<bool(const VoxelKey&, std::uint32_t)>& keep) const {
   std::vector<std::pair<VoxelKey, const Sum*>> ordered;
   ordered.reserve(voxels_.size());
-  for (const auto& [key, sum] : voxels_) ordered.emplace_back(key, &sum);
+  for (const auto& [key, sum] : voxels_)
+    if (!keep || keep(key, sum.count)) ordered.emplace_back(key, &sum);
   std::sort(ordered.begin(), ordered.end(), [](const auto& l, const auto& r) { return l.first < r.first; });
   auto out = std::make_shared<Cloud>();
   out->reserve(ordered.size());

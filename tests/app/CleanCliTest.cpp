@@ -162,8 +162,10 @@ TEST(Clean, BadInputsExitTwoNamingTheProblem) {
       {"clean" + sequence + " --gap 0", "--gap must be at least 1"},
       {"clean --kitti " + d.sequence + " --out " + d.sequence, "is the input sequence's folder"},
       {"clean --merge " + out.str() + "/none", "/none/clean.json: cannot open"},
-      {"clean --merge " + out.str() + " --kitti " + d.sequence, "--merge OUT takes no other options"},
+      {"clean --merge " + out.str() + " --kitti " + d.sequence, "--merge OUT takes no input or --out"},
       {"eval --map " + out.str() + "/none", "/none/clean.json: cannot open"},
+      {"clean" + sequence + " --shard 1/4 --map-vote 0.1", "give it to dor clean --merge"},
+      {"clean --merge " + d.cleaned + " --map-vote 0", "--map-vote must lie in (0, 1]"},
   };
   for (const auto& [args, message] : cases) {
     const auto r = runDor(args);
@@ -191,6 +193,15 @@ TEST(Clean, EvalScoresTheMapAsTheDynamicMapBenchmarkDoes) {
       << r.out;
   // Without --kitti the sequence comes from clean.json.
   EXPECT_EQ(runDor("eval --map " + d.cleaned).out, r.out);
+
+  // A map merged with a vote holds fewer of the points the scans removed elsewhere.
+  TempDir voted("clean_voted");
+  fs::copy(d.cleaned, voted.path(), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  ASSERT_EQ(runDor("clean --merge " + voted.str() + " --map-vote 0.1").code, 0);
+  const auto v = runDor("eval --map " + voted.str());
+  ASSERT_TRUE(std::regex_search(v.out, m, std::regex("SA ([0-9.]+)  DA ([0-9.]+)"))) << v.out;
+  EXPECT_GE(std::stod(m[1]), 99.5) << v.out;
+  EXPECT_GT(std::stod(m[2]), da) << v.out;
 }
 
 #ifdef DOR_HAVE_BAG

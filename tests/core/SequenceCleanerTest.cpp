@@ -237,7 +237,7 @@ TEST(MapEvaluation, ScoresTheMapAndEachScan) {
   const auto sequence = openKittiScans(sequenceDir());
   TempDir out("clean_eval");
   cleanSequence(sequence, PipelineParams{}, CleanOptions{}, out.str());
-  mergeCleanedSequence(sequence, out.str());
+  const auto merged = mergeCleanedSequence(sequence, out.str());
   const auto e = evaluateCleanedSequence(sequence, out.str());
   ASSERT_EQ(e.scans.size(), 8u);
   std::size_t points = 0;
@@ -248,6 +248,17 @@ TEST(MapEvaluation, ScoresTheMapAndEachScan) {
   EXPECT_GT(e.map.da, 0.0);
   EXPECT_NEAR(e.map.aa, std::sqrt(e.map.sa * e.map.da), 1e-9);
   EXPECT_EQ(e.scans_with_dynamic, 8u);
+
+  // Voting leaves out the voxels that most scans saw something removed in: fewer dynamic points
+  // stay on the map, a few static ones go with them.
+  const auto voted = mergeCleanedSequence(sequence, out.str(), {0.1});
+  const auto withVote = evaluateCleanedSequence(sequence, out.str());
+  EXPECT_LT(voted.map_points, merged.map_points);
+  EXPECT_GT(withVote.map.da, e.map.da + 5) << e.map.da;
+  EXPECT_GT(withVote.map.sa, 99.0);
+  EXPECT_LE(withVote.map.sa, e.map.sa);
+  EXPECT_EQ(nlohmann::json::parse(readBytes(out.path() / "report.json"))["map"]["vote"], 0.1);
+  EXPECT_THROW(mergeCleanedSequence(sequence, out.str(), {1.5}), std::invalid_argument);
 
   // An empty map keeps nothing: SA 0, DA 100.
   writePcd((out.path() / "map.pcd").string(), Cloud{});

@@ -32,6 +32,19 @@ TEST(VoxelMap, AveragesEachVoxelAndOrdersThem) {
   EXPECT_FLOAT_EQ((*out)[1].intensity, 15.f);
 }
 
+TEST(VoxelMap, CountsPointsAndLeavesOutTheVoxelsItIsTold) {
+  VoxelMap map(1.0);
+  Cloud cloud;
+  for (float x : {0.1f, 0.2f, 0.3f, 1.5f}) cloud.push_back(point(x, 0.f, 0.f));
+  map.add(cloud, Eigen::Matrix4d::Identity());
+  EXPECT_EQ(map.count({0, 0, 0}), 3u);
+  EXPECT_EQ(map.count({1, 0, 0}), 1u);
+  EXPECT_EQ(map.count({2, 0, 0}), 0u);
+  const auto crowded = map.cloud([](const VoxelKey&, std::uint32_t count) { return count > 1; });
+  ASSERT_EQ(crowded->size(), 1u);
+  EXPECT_FLOAT_EQ((*crowded)[0].x, 0.2f);
+}
+
 TEST(VoxelMap, MapsPointsThroughTheTransform) {
   VoxelMap map(0.1);
   Cloud cloud;

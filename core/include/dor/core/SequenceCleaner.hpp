@@ -96,10 +96,17 @@ std::optional<Eigen::Matrix4d> scanToMap(const ScanSequence& sequence, std::size
 CleanOptions readCleanOptions(const std::string& out);
 PipelineParams readCleanParams(const std::string& out);
 
+struct MergeOptions {
+  // A voxel leaves map.pcd when at least this share of the points that fell in it, over all the
+  // scans, were removed: an object missed in a few scans leaves no trail where the other scans
+  // removed it. (0, 1]; none: map.pcd holds every scan's static points.
+  std::optional<double> map_vote;
+};
+
 // Builds map.pcd and dynamic_map.pcd (every scan's static and removed points in the first scan's
 // frame through the sequence's poses, averaged per voxel) and report.json from the per-scan
 // outputs. Throws naming the first scan that is not complete yet.
-MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& sequence,
-                                  const std::string& out);
+MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& sequence, const std::string& out,
+                                  const MergeOptions& merge = {});
 
 }  // namespace dor

@@ -37,8 +37,10 @@ class VoxelMap {
   // Adds the finite points of `cloud`, mapped by `toMap` (its frame to the map frame).
   void add(const Cloud& cloud, const Eigen::Matrix4d& toMap);
   std::size_t size() const { return voxels_.size(); }
-  // One point per voxel, ordered by voxel: the mean position and intensity of its points.
-  Cloud::Ptr cloud() const;
+  std::uint32_t count(const VoxelKey& voxel) const;  // points added to it
+  // One point per voxel, ordered by voxel: the mean position and intensity of its points; only
+  // the voxels `keep` accepts (given the voxel and its point count) when it is given.
+  Cloud::Ptr cloud(const std::function<bool(const VoxelKey&, std::uint32_t)>& keep = {}) const;
 
  private:
   struct Sum {
