@@ -85,7 +85,9 @@ void printThroughput(const dor::CleanSummary& summary, double seconds) {
 }
 
 void merge(const std::string& out, const CleanArgs& args) {
-  const auto input = SequenceOptions::fromJson(dor::readCleanOptions(out).input);
+  const auto options = dor::readCleanOptions(out);
+  const auto input = SequenceOptions::fromJson(options.input);
+  std::cerr << "dor clean: merging scans " << options.first << "-" << options.last << " into the maps\n";
   const auto summary = dor::mergeCleanedSequence(input.open(), out, {args.mapVote});
   for (const auto& w : summary.warnings) std::cerr << "dor clean: warning: " << w << "\n";
   std::cout << "dor clean: merged " << summary.scans << " scans: map.pcd " << summary.map_points
