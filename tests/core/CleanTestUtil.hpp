@@ -9,21 +9,28 @@
 
 namespace dor::test {
 
-// Every file of a cleaned sequence's folder by relative path, without what holds times: the
-// per-scan reports and report.json's totals and scans (its other keys stay).
+// A cleaned sequence's JSON without its times ("ms", "total_ms"), which differ run to run.
+inline void dropTimes(nlohmann::json& json) {
+  if (json.is_object()) {
+    json.erase("ms");
+    json.erase("total_ms");
+  }
+  if (json.is_structured())
+    for (auto& child : json) dropTimes(child);
+}
+
+// Every file of a cleaned sequence's folder by relative path, JSON files without their times.
 inline std::map<std::string, std::string> cleanOutputs(const std::filesystem::path& dir) {
   std::map<std::string, std::string> files;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-    const auto relative = std::filesystem::relative(entry.path(), dir).string();
-    if (!entry.is_regular_file() || relative.rfind("reports/", 0) == 0) continue;
+    if (!entry.is_regular_file()) continue;
     std::string bytes = sim::test::readBytes(entry.path());
-    if (relative == "report.json") {
-      auto report = nlohmann::json::parse(bytes);
-      report.erase("totals");
-      report.erase("scans");
-      bytes = report.dump();
+    if (entry.path().extension() == ".json") {
+      auto json = nlohmann::json::parse(bytes);
+      dropTimes(json);
+      bytes = json.dump();
     }
-    files[relative] = bytes;
+    files[std::filesystem::relative(entry.path(), dir).string()] = bytes;
   }
   return files;
 }
