@@ -36,13 +36,8 @@ void clean(const std::shared_ptr<const dor::ScanSequence>& sequence, const fs::p
   std::printf(
       "%zu thread(s): %zu scans in %.1f s, %.2f scans/s; merge %.1f s (%zu map points)\n  per scan:", threads,
       summary.cleaned, cleaning, summary.cleaned / cleaning, seconds(start), merged.map_points);
-  std::vector<dor::StageStats> means;
-  for (const auto& r : summary.records)
-    for (std::size_t s = 0; s < r.stages.size(); ++s) {
-      if (means.size() <= s) means.push_back({r.stages[s].name});
-      means[s].ms += r.stages[s].ms / static_cast<double>(summary.records.size());
-    }
-  for (const auto& m : means) std::printf(" %s %.1f ms", m.name.c_str(), m.ms);
+  for (const auto& s : dor::sumStages(summary.records))
+    std::printf(" %s %.1f ms", s.name.c_str(), s.ms / static_cast<double>(summary.records.size()));
   std::printf("\n");
 }
 

@@ -73,14 +73,9 @@ void printThroughput(const dor::CleanSummary& summary, double seconds) {
   }
   std::cout << " (" << std::setprecision(2) << static_cast<double>(summary.cleaned) / seconds
             << " scans/s); mean per scan:";
-  std::vector<dor::StageStats> means;
-  for (const auto& r : summary.records)
-    for (const auto& s : r.stages) {
-      auto found = std::find_if(means.begin(), means.end(), [&](const auto& m) { return m.name == s.name; });
-      if (found == means.end()) found = means.insert(means.end(), dor::StageStats{s.name});
-      found->ms += s.ms / static_cast<double>(summary.records.size());
-    }
-  for (const auto& m : means) std::cout << " " << m.name << " " << std::setprecision(1) << m.ms << " ms";
+  for (const auto& s : dor::sumStages(summary.records))
+    std::cout << " " << s.name << " " << std::setprecision(1)
+              << s.ms / static_cast<double>(summary.records.size()) << " ms";
   std::cout << "\n";
 }
 

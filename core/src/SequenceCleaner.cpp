@@ -221,7 +221,6 @@ nlohmann::json mergedReport(const CleanOptions& options, const PipelineParams& p
   std::size_t labelled[4] = {0, 0, 0, 0};
   std::size_t points = 0, kept = 0, withWarnings = 0;
   int clusters = 0, dynamicClusters = 0;
-  std::vector<StageStats> stages;  // summed by name, in the order first seen
   nlohmann::json scans = nlohmann::json::array();
   for (const auto& r : records) {
     points += r.points;
@@ -230,18 +229,12 @@ nlohmann::json mergedReport(const CleanOptions& options, const PipelineParams& p
     clusters += r.clusters;
     dynamicClusters += r.dynamic_clusters;
     withWarnings += !r.warnings.empty();
-    for (const auto& s : r.stages) {
-      auto found =
-          std::find_if(stages.begin(), stages.end(), [&](const auto& t) { return t.name == s.name; });
-      if (found == stages.end()) found = stages.insert(stages.end(), StageStats{s.name});
-      found->ms += s.ms;
-    }
     scans.push_back(toJson(r));
   }
   nlohmann::json labels, stageTimes = nlohmann::json::array();
   for (auto l : kLabels) labels[labelName(l)] = labelled[static_cast<int>(l)];
   double total = 0;
-  for (const auto& s : stages) {
+  for (const auto& s : sumStages(records)) {
     stageTimes.push_back({{"name", s.name}, {"ms", s.ms}});
     total += s.ms;
   }
@@ -276,6 +269,17 @@ Shard parseShard(const std::string& text) {
       !number(slash + 1, text.size(), shard.count) || shard.count == 0 || shard.index >= shard.count)
     throw std::invalid_argument("--shard: expected K/N with 0 <= K < N, got '" + text + "'");
   return shard;
+}
+
+std::vector<StageStats> sumStages(const std::vector<ScanRecord>& records) {
+  std::vector<StageStats> sums;
+  for (const auto& r : records)
+    for (const auto& s : r.stages) {
+      auto found = std::find_if(sums.begin(), sums.end(), [&](const auto& t) { return t.name == s.name; });
+      if (found == sums.end()) found = sums.insert(sums.end(), StageStats{s.name});
+      found->ms += s.ms;
+    }
+  return sums;
 }
 
 double ScanRecord::totalMs() const {

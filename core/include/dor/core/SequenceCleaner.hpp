@@ -58,6 +58,9 @@ struct ScanRecord {
   double totalMs() const;
 };
 
+// Each stage's time summed over the records, by name, in the order the stages run.
+std::vector<StageStats> sumStages(const std::vector<ScanRecord>& records);
+
 // The scan each scan is cleaned against: `gap` scans later, or earlier for the last ones.
 // (The third-scan option will clean against both neighbours; this is where it goes.)
 std::size_t cleaningNeighbour(std::size_t scan, std::size_t gap, std::size_t sequenceSize);
