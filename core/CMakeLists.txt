@@ -16,6 +16,10 @@ add_library(dor_core STATIC
   src/Tracking.cpp
   src/Decision.cpp
   src/Growth.cpp
+  src/ScanSequence.cpp
+  src/VoxelMap.cpp
+  src/SequenceCleaner.cpp
+  src/MapEvaluation.cpp
 )
 target_include_directories(dor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(dor_core PRIVATE ${DOR_WARNINGS})

@@ -10,6 +10,8 @@ add_executable(dor_core_tests
   FastStagesTest.cpp
   DecisionTest.cpp
   ScanResolutionTest.cpp
+  SequenceCleanerTest.cpp
+  VoxelMapTest.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/EgoMotionTest.cpp)
   target_sources(dor_core_tests PRIVATE EgoMotionTest.cpp)
