@@ -32,6 +32,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
 
 add_subdirectory(core)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/sim/CMakeLists.txt)

@@ -14,7 +14,7 @@ jobs=${JOBS:-$(nproc)}
 packages=(
   cmake make g++ pkg-config
   libeigen3-dev libpcl-dev libvtk9-qt-dev qtbase5-dev
-  nlohmann-json3-dev libnanoflann-dev libcli11-dev libgtest-dev libbenchmark-dev
+  nlohmann-json3-dev libnanoflann-dev libcli11-dev libgtest-dev libbenchmark-dev libtbb-dev
   xvfb xauth libgl1-mesa-dri
 )
 

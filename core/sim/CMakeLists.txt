@@ -5,12 +5,14 @@ add_library(dor_sim STATIC
   src/Scene.cpp
   src/RayCaster.cpp
   src/Lidar.cpp
+  src/SensorProfile.cpp
   src/EgoMotion.cpp
+  src/StreetBuilder.cpp
   src/StreetScene.cpp
   src/Sequence.cpp
   src/KittiWriter.cpp
 )
 target_include_directories(dor_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(dor_sim PRIVATE ${DOR_WARNINGS})
-target_link_libraries(dor_sim PUBLIC dor_core Eigen3::Eigen Threads::Threads
+target_link_libraries(dor_sim PUBLIC dor_core Eigen3::Eigen TBB::tbb
                               PRIVATE nlohmann_json::nlohmann_json)

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <tbb/task_arena.h>
+
 #include "SimTestUtil.hpp"
 
 namespace dor::sim {
@@ -73,11 +75,10 @@ TEST(Lidar, ThreadCountDoesNotChangeTheScan) {
   const auto& seq = test::defaultSequence();
   const RayCaster caster = casterForFrame(seq, 1);
   const Eigen::Isometry3d pose(seq.frames[1].pose);
+  const auto ref = scan(caster, pose, LidarConfig{}, 12345);
   for (const int threads : {1, 2, 3}) {
-    LidarConfig c;
-    c.threads = threads;
-    const auto s = scan(caster, pose, c, 12345);
-    const auto ref = scan(caster, pose, LidarConfig{}, 12345);
+    LidarScan s;
+    tbb::task_arena(threads).execute([&] { s = scan(caster, pose, LidarConfig{}, 12345); });
     EXPECT_EQ(s.labels, ref.labels);
     ASSERT_EQ(s.cloud->size(), ref.cloud->size());
     EXPECT_EQ(std::memcmp(s.cloud->data(), ref.cloud->data(), s.cloud->size() * sizeof(Point)), 0);

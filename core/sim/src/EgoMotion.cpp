@@ -9,14 +9,14 @@ constexpr double kLaneY = -1.75;       // m, right inner lane centre
 constexpr double kMaxExcursion = 3.0;  // m sideways from the chord
 }  // namespace
 
-EgoMotion::EgoMotion(const SceneConfig& config)
+EgoMotion::EgoMotion(const SceneConfig& config, double duration)
     : v0_(config.ego_speed),
       accel_(config.ego_accel),
       yaw_rate_(0.0),
       heading0_(0.0),
       y0_(kLaneY),
       height_(config.lidar.mount_height),
-      duration_(std::max(0, config.frames - 1) * config.gap) {
+      duration_(duration) {
   if (config.motion == SceneConfig::Motion::Curve && duration_ > 0.0) {
     const double mean_speed = std::max(0.1, v0_ + 0.5 * accel_ * duration_);
     // Sagitta of the arc over the chord: v w T^2 / 8.
@@ -25,7 +25,7 @@ EgoMotion::EgoMotion(const SceneConfig& config)
     heading0_ = -0.5 * yaw_rate_ * duration_;
     y0_ = kLaneY +
           (yaw_rate_ >= 0 ? 0.5 : -0.5) * std::abs(mean_speed * yaw_rate_ * duration_ * duration_ / 8.0);
-  } else if (config.motion == SceneConfig::Motion::Curve) {
+  } else if (config.motion != SceneConfig::Motion::Straight) {
     yaw_rate_ = config.yaw_rate;
   }
 }

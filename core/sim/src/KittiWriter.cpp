@@ -165,14 +165,17 @@ std::string objectsText(const GeneratedSequence& sequence) {
     json pose = json::array();
     for (int r = 0; r < 4; ++r)
       for (int k = 0; k < 4; ++k) pose.push_back(o.pose(r, k));
-    objects.push_back({{"name", o.name},
-                       {"instance", o.instance},
-                       {"semantic", o.semantic},
-                       {"moving", o.moving},
-                       {"pose", pose},
-                       {"velocity", {o.velocity.x(), o.velocity.y(), o.velocity.z()}},
-                       {"box_min", {o.box_min.x(), o.box_min.y(), o.box_min.z()}},
-                       {"box_max", {o.box_max.x(), o.box_max.y(), o.box_max.z()}}});
+    json object = {{"name", o.name},
+                   {"instance", o.instance},
+                   {"semantic", o.semantic},
+                   {"moving", o.moving},
+                   {"pose", pose},
+                   {"velocity", {o.velocity.x(), o.velocity.y(), o.velocity.z()}},
+                   {"box_min", {o.box_min.x(), o.box_min.y(), o.box_min.z()}},
+                   {"box_max", {o.box_max.x(), o.box_max.y(), o.box_max.z()}}};
+    if (!o.acceleration.isZero())
+      object["acceleration"] = {o.acceleration.x(), o.acceleration.y(), o.acceleration.z()};
+    objects.push_back(std::move(object));
   }
   json doc = {{"generator", "dor demo"},
               {"frame", "LiDAR frame of scan 0; pose is the box frame at t = 0, row-major 4x4"},
@@ -180,7 +183,7 @@ std::string objectsText(const GeneratedSequence& sequence) {
                {{"seed", c.seed},
                 {"frames", c.frames},
                 {"gap", c.gap},
-                {"motion", c.motion == SceneConfig::Motion::Curve ? "curve" : "straight"},
+                {"motion", motionName(c.motion)},
                 {"ego_speed", c.ego_speed},
                 {"ego_accel", c.ego_accel},
                 {"yaw_rate", c.yaw_rate},

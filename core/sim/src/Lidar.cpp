@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
-#include <thread>
+
+#include <tbb/parallel_for.h>
 
 #include "dor/sim/Labels.hpp"
 #include "dor/sim/Random.hpp"
@@ -39,14 +41,30 @@ std::vector<double> presetDegrees(int beams) {
   return deg;
 }
 
-int scaledBeams(const LidarConfig& config) {
-  return std::max(2, static_cast<int>(std::lround(config.beams * std::sqrt(config.points_scale))));
+// Top beam first.
+std::vector<double> tableDegrees(const LidarConfig& config) {
+  if (config.elevations_deg.empty()) return presetDegrees(config.beams);
+  std::vector<double> deg = config.elevations_deg;
+  std::sort(deg.begin(), deg.end(), std::greater<>());
+  if (deg.size() < 2 || deg.front() == deg.back() || deg.front() > 90.0 || deg.back() < -90.0)
+    throw std::invalid_argument("elevations_deg needs at least 2 distinct elevations within +-90 deg");
+  return deg;
+}
+
+int scaledBeams(const LidarConfig& config, std::size_t table_size) {
+  return std::max(2, static_cast<int>(std::lround(table_size * std::sqrt(config.points_scale))));
 }
 
 }  // namespace
 
+Eigen::Vector3d rigOrigin(const std::vector<RigSensor>& rig) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& sensor : rig) sum += sensor.pose.translation();
+  return sum / static_cast<double>(rig.size() + 1);
+}
+
 void validate(const LidarConfig& config) {
-  presetDegrees(config.beams);
+  tableDegrees(config);
   if (!(config.points_scale > 0.0 && config.points_scale <= 64.0))
     throw std::invalid_argument("points_scale must be in (0, 64]");
   if (!(config.azimuth_res_deg > 0.0 && config.azimuth_res_deg <= 10.0))
@@ -60,10 +78,10 @@ void validate(const LidarConfig& config) {
 
 std::vector<double> beamElevations(const LidarConfig& config) {
   validate(config);
-  const std::vector<double> preset = presetDegrees(config.beams);
-  const int n = scaledBeams(config);
+  const std::vector<double> preset = tableDegrees(config);
+  const int n = scaledBeams(config, preset.size());
   std::vector<double> out(static_cast<std::size_t>(n));
-  // Resample by beam index so a denser head keeps the preset's uneven spacing.
+  // Resample by beam index so a denser head keeps the table's uneven spacing.
   for (int i = 0; i < n; ++i) {
     const double u = static_cast<double>(i) * (preset.size() - 1) / (n - 1);
     const auto k = std::min(static_cast<std::size_t>(u), preset.size() - 2);
@@ -76,7 +94,8 @@ std::vector<double> beamElevations(const LidarConfig& config) {
 int azimuthColumns(const LidarConfig& config) {
   validate(config);
   const double base = 360.0 / config.azimuth_res_deg;
-  const double scale = config.points_scale * config.beams / scaledBeams(config);
+  const std::size_t table_size = tableDegrees(config).size();
+  const double scale = config.points_scale * table_size / scaledBeams(config, table_size);
   return std::max(8, static_cast<int>(std::lround(base * scale)));
 }
 
@@ -128,18 +147,7 @@ LidarScan scan(const RayCaster& caster, const Eigen::Isometry3d& sensor_pose, co
     }
   };
 
-  int threads = config.threads > 0 ? config.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, beams);
-  if (threads == 1) {
-    for (int b = 0; b < beams; ++b) scanBeam(b);
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t)
-      pool.emplace_back([&, t] {
-        for (int b = t; b < beams; b += threads) scanBeam(b);
-      });
-    for (auto& th : pool) th.join();
-  }
+  tbb::parallel_for(0, beams, scanBeam);
 
   LidarScan out;
   std::size_t total = 0;

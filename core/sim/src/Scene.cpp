@@ -6,7 +6,7 @@ namespace dor::sim {
 
 Eigen::Isometry3d SceneObject::poseAt(double t) const {
   Eigen::Isometry3d p = pose;
-  p.translation() += velocity * t;
+  p.translation() += velocity * t + 0.5 * t * t * acceleration;
   return p;
 }
 
@@ -49,6 +49,7 @@ void Scene::transform(const Eigen::Isometry3d& transform) {
   for (auto& object : objects) {
     object.pose = transform * object.pose;
     object.velocity = transform.linear() * object.velocity;
+    object.acceleration = transform.linear() * object.acceleration;
   }
 }
 

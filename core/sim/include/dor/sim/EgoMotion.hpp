@@ -10,7 +10,8 @@ namespace dor::sim {
 // z = 0): speed v0 + a t, heading psi0 + w t, starting near the centre of the right inner lane.
 class EgoMotion {
  public:
-  explicit EgoMotion(const SceneConfig& config);
+  // `duration`: s, time of the last frame (a curve's chord spans it).
+  EgoMotion(const SceneConfig& config, double duration);
 
   Eigen::Isometry3d poseAt(double t) const;      // sensor -> street frame
   double speedAt(double t) const;                // m/s, along the sensor's x axis

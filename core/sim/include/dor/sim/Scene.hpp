@@ -21,14 +21,15 @@ struct Part {
   Pattern pattern = Pattern::None;
 };
 
-// A rigid object moving at constant velocity (zero for static ones).
+// A rigid object moving at constant acceleration (zero velocity and acceleration for static ones).
 struct SceneObject {
   std::string name;       // unique; scripted objects have fixed names (see StreetScene.hpp)
   uint16_t instance = 0;  // 0 for ground surfaces (road, sidewalk, terrain)
   uint16_t semantic = 0;  // class of the object as a whole
   bool moving = false;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // object -> scene frame at t = 0
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // m/s, scene frame
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // m/s, scene frame, at t = 0
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // m/s^2, scene frame
   std::vector<Part> parts;
 
   Eigen::Isometry3d poseAt(double t) const;  // t in s

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include "dor/sim/Lidar.hpp"
 
@@ -15,7 +16,8 @@ struct SceneConfig {
 
   // Ego motion. Curve: constant yaw rate, heading chosen so the path's chord runs along the
   // street; the yaw rate is reduced if the ego would otherwise drift more than 3 m sideways.
-  enum class Motion { Straight, Curve };
+  // Turn: constant yaw rate from heading 0 at t = 0 (turning off at a junction), not reduced.
+  enum class Motion { Straight, Curve, Turn };
   Motion motion = Motion::Straight;
   double ego_speed = 9.0;  // m/s at t = 0
   double ego_accel = 0.0;  // m/s^2, along the heading
@@ -26,8 +28,11 @@ struct SceneConfig {
   double gyro_noise = 0.005;     // rad/s, 1 sigma per axis
   double velocity_noise = 0.02;  // m/s, 1 sigma per axis
 
-  LidarConfig lidar;
+  LidarConfig lidar;           // the primary sensor; its mount height places the vehicle
+  std::vector<RigSensor> rig;  // further sensors merged into each frame (see SensorProfile.hpp)
 };
+
+const char* motionName(SceneConfig::Motion motion);  // "straight", "curve", "turn"
 
 // Throws std::invalid_argument naming the bad field.
 void validate(const SceneConfig& config);

@@ -22,25 +22,29 @@ struct ImuSample {
   Eigen::Vector3d linear_velocity = Eigen::Vector3d::Zero();   // m/s, sensor frame
 };
 
-// Ground truth for one object: an oriented box moving at constant velocity.
+// Ground truth for one object: an oriented box moving at constant acceleration.
 struct ObjectInfo {
   std::string name;
   uint16_t instance = 0;  // upper 16 bits of its points' labels
   uint16_t semantic = 0;  // SemanticKITTI class (moving classes for moving objects)
   bool moving = false;
-  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // box frame at t = 0
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s
-  Eigen::Vector3d box_min = Eigen::Vector3d::Zero();   // m, box frame
-  Eigen::Vector3d box_max = Eigen::Vector3d::Zero();   // m, box frame
+  Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();      // box frame at t = 0
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();      // m/s, at t = 0
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();  // m/s^2
+  Eigen::Vector3d box_min = Eigen::Vector3d::Zero();       // m, box frame
+  Eigen::Vector3d box_max = Eigen::Vector3d::Zero();       // m, box frame
 
-  Eigen::Matrix4d poseAt(double t) const;  // t in s
+  Eigen::Matrix4d poseAt(double t) const;      // t in s
+  Eigen::Vector3d velocityAt(double t) const;  // m/s
   // Point in the sequence frame inside the box at time t, grown by margin (m).
   bool contains(const Eigen::Vector3d& point, double t, double margin = 0.0) const;
 };
 
 struct GeneratedFrame {
-  dor::Frame frame;              // points in the sensor frame, source "demo seed N frame I"
-  std::vector<uint32_t> labels;  // SemanticKITTI packed, one per point
+  // Points in the (primary) sensor frame, source "demo seed N frame I"; a rig's sensors one
+  // after another, sensor_origin between them (see frameOrigin in SensorProfile.hpp).
+  dor::Frame frame;
+  std::vector<uint32_t> labels;                        // SemanticKITTI packed, one per point
   Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // LiDAR pose in the sequence frame
   double time = 0.0;                                   // s
 };
@@ -57,8 +61,14 @@ struct GeneratedSequence {
   std::size_t movingObjectCount() const;
 };
 
-// Throws std::invalid_argument on a bad config.
+// The demo street (StreetScene.hpp), config.frames frames config.gap apart. Throws
+// std::invalid_argument on a bad config.
 GeneratedSequence generateSequence(const SceneConfig& config);
+// Any scene given in the street frame (StreetScene.hpp), seen by config's sensors at `times`
+// (s, ascending from >= 0; config.frames and gap are not used). `source` names the frames
+// ("<source> frame I"). Throws std::invalid_argument on a bad config or times.
+GeneratedSequence generateSequence(const SceneConfig& config, Scene street, const std::vector<double>& times,
+                                   const std::string& source);
 
 // Ray caster for the scene as frame i's sensor sees it (origin at that sensor).
 RayCaster casterForFrame(const GeneratedSequence& sequence, int i);
