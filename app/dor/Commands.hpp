@@ -8,3 +8,4 @@ void addRunCommand(CLI::App& app);
 void addEvalCommand(CLI::App& app);
 void addParamsCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
+void addMatrixCommand(CLI::App& app);

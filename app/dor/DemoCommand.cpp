@@ -9,6 +9,7 @@
 #include <string>
 
 #include "dor/sim/KittiWriter.hpp"
+#include "dor/sim/Scenarios.hpp"
 #include "dor/sim/Sequence.hpp"
 
 namespace {
@@ -21,6 +22,8 @@ struct DemoOptions {
   double gap = 0.1;
   std::string motion = "straight";
   int frames = 2;
+  std::string sensor;  // a profile instead of --beams
+  std::string scenario;
 };
 
 dor::sim::SceneConfig toConfig(const DemoOptions& o) {
@@ -35,15 +38,30 @@ dor::sim::SceneConfig toConfig(const DemoOptions& o) {
   else
     throw std::invalid_argument("--motion must be straight or curve, not '" + o.motion + "'");
   c.seed = o.seed;
-  c.lidar.beams = o.beams;
+  if (o.sensor.empty())
+    c.lidar.beams = o.beams;
+  else
+    dor::sim::applyProfile(dor::sim::sensorProfile(o.sensor), c);
   c.lidar.points_scale = o.points_scale;
+  for (auto& sensor : c.rig) sensor.lidar.points_scale = o.points_scale;
   c.gap = o.gap;
   c.frames = o.frames;
   dor::sim::validate(c);
   return c;
 }
 
-std::string summary(const dor::sim::GeneratedSequence& seq, const std::string& dir) {
+dor::sim::GeneratedSequence generate(const DemoOptions& o) {
+  const dor::sim::SceneConfig config = toConfig(o);
+  if (o.scenario.empty()) return dor::sim::generateSequence(config);
+  dor::sim::SceneConfig c = config;
+  dor::sim::Scene street = dor::sim::buildScenario(o.scenario, o.seed, c);
+  std::vector<double> times;
+  for (int i = 0; i < o.frames; ++i) times.push_back(i * o.gap);
+  return dor::sim::generateSequence(c, std::move(street), times,
+                                    o.scenario + " seed " + std::to_string(o.seed));
+}
+
+std::string summary(const dor::sim::GeneratedSequence& seq, const std::string& dir, const DemoOptions& o) {
   std::size_t lo = SIZE_MAX, hi = 0;
   for (const auto& f : seq.frames) {
     lo = std::min(lo, f.frame.size());
@@ -57,11 +75,21 @@ std::string summary(const dor::sim::GeneratedSequence& seq, const std::string& d
   } else {
     s << lo << ".." << hi;
   }
-  s << " points per frame, " << seq.movingObjectCount() << " moving of " << seq.objects.size()
-    << " objects (seed " << c.seed << ", " << c.lidar.beams << " beams, scale " << c.lidar.points_scale
-    << ", gap " << c.gap << " s, "
-    << (c.motion == dor::sim::SceneConfig::Motion::Curve ? "curve" : "straight") << ")";
+  s << " points per frame, " << seq.movingObjectCount() << " moving of " << seq.objects.size() << " objects ("
+    << (o.scenario.empty() ? "demo street" : o.scenario) << ", seed " << c.seed << ", ";
+  if (o.sensor.empty())
+    s << c.lidar.beams << " beams";
+  else
+    s << o.sensor;
+  s << ", scale " << c.lidar.points_scale << ", gap " << c.gap << " s, " << dor::sim::motionName(c.motion)
+    << ")";
   return s.str();
+}
+
+std::string profileNames() {
+  std::string out;
+  for (const auto& p : dor::sim::sensorProfiles()) out += (out.empty() ? "" : ", ") + p.name;
+  return out;
 }
 
 }  // namespace
@@ -79,11 +107,15 @@ void addDemoCommand(CLI::App& app) {
   cmd->add_option("--gap", opt->gap, "Time between frames (s)")->capture_default_str();
   cmd->add_option("--motion", opt->motion, "Ego motion: straight or curve")->capture_default_str();
   cmd->add_option("--frames", opt->frames, "Number of frames")->capture_default_str();
+  cmd->add_option("--sensor", opt->sensor, "Sensor profile instead of --beams: " + profileNames());
+  cmd->add_option("--case", opt->scenario,
+                  "A traffic case of the scenario library instead of the demo street (its own ego motion; "
+                  "see dor matrix --list)");
   cmd->callback([opt] {
     try {
-      const auto seq = dor::sim::generateSequence(toConfig(*opt));
+      const auto seq = generate(*opt);
       dor::sim::writeKittiSequence(seq, opt->out);
-      std::cout << summary(seq, opt->out) << std::endl;
+      std::cout << summary(seq, opt->out, *opt) << std::endl;
     } catch (const std::exception& e) {
       std::cerr << "dor demo: error: " << e.what() << std::endl;
       throw CLI::RuntimeError(2);

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   addParamsCommand(app);
 #ifdef DOR_HAVE_DEMO
   addDemoCommand(app);
+  addMatrixCommand(app);
 #endif
   try {
     app.parse(argc, argv);

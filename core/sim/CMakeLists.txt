@@ -9,6 +9,9 @@ add_library(dor_sim STATIC
   src/EgoMotion.cpp
   src/StreetBuilder.cpp
   src/StreetScene.cpp
+  src/Scenarios.cpp
+  src/Matrix.cpp
+  src/MatrixReport.cpp
   src/Sequence.cpp
   src/KittiWriter.cpp
 )

@@ -1,4 +1,4 @@
-add_executable(dor_cli_tests CliTest.cpp)
+add_executable(dor_cli_tests CliTest.cpp MatrixCommandTest.cpp)
 target_compile_options(dor_cli_tests PRIVATE ${DOR_WARNINGS})
 target_compile_definitions(dor_cli_tests PRIVATE DOR_BIN="$<TARGET_FILE:dor>" DOR_SHARED_DATA="${DOR_SHARED_DATA}")
 target_link_libraries(dor_cli_tests PRIVATE dor_core GTest::gtest_main)

@@ -39,6 +39,33 @@ TEST(Evaluation, ObjectsBeyondThirtyMetresAreNotCounted) {
   EXPECT_EQ(dor::evaluate(labels, truth).objects, 1);
 }
 
+TEST(Evaluation, SlowMoversAreScoredApart) {
+  std::vector<std::uint32_t> truth(10, 40);
+  truth.insert(truth.end(), 20, 252u | (1u << 16));  // a fast car, 20 points
+  truth.insert(truth.end(), 20, 252u | (2u << 16));  // a slow one
+  std::vector<std::uint8_t> labels(50, 0);
+  for (int i = 10; i < 30; ++i) labels[static_cast<std::size_t>(i)] = 3;  // the fast car removed
+  for (int i = 30; i < 35; ++i) labels[static_cast<std::size_t>(i)] = 3;  // a quarter of the slow one
+  dor::EvaluationOptions options;
+  options.slow_instances = {2};
+  const auto e = dor::evaluate(labels, truth, nullptr, options);
+  EXPECT_EQ(e.gt_dynamic, 20u);
+  EXPECT_DOUBLE_EQ(e.da, 100.0);
+  EXPECT_DOUBLE_EQ(e.iou, 100.0);
+  EXPECT_EQ(e.gt_slow, 20u);
+  EXPECT_DOUBLE_EQ(e.slow_da, 25.0);
+  EXPECT_EQ(e.objects, 1);  // the slow one is not counted
+  ASSERT_EQ(e.instances.size(), 2u);
+  EXPECT_FALSE(e.instances[0].slow);
+  EXPECT_EQ(e.instances[0].removed, 20);
+  EXPECT_TRUE(e.instances[1].slow);
+  EXPECT_EQ(e.instances[1].points, 20);
+  EXPECT_EQ(e.instances[1].removed, 5);
+  const auto all = dor::evaluate(labels, truth);  // without the option: one mover among others
+  EXPECT_DOUBLE_EQ(all.da, 62.5);
+  EXPECT_EQ(all.objects, 2);
+}
+
 TEST(Evaluation, SizeMismatchThrows) {
   EXPECT_THROW(dor::evaluate({0, 0}, {0}), std::invalid_argument);
 }

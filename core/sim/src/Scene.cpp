@@ -45,12 +45,14 @@ std::vector<WorldPart> Scene::partsAt(double t) const {
   return out;
 }
 
+void SceneObject::transform(const Eigen::Isometry3d& transform) {
+  pose = transform * pose;
+  velocity = transform.linear() * velocity;
+  acceleration = transform.linear() * acceleration;
+}
+
 void Scene::transform(const Eigen::Isometry3d& transform) {
-  for (auto& object : objects) {
-    object.pose = transform * object.pose;
-    object.velocity = transform.linear() * object.velocity;
-    object.acceleration = transform.linear() * object.acceleration;
-  }
+  for (auto& object : objects) object.transform(transform);
 }
 
 int Scene::find(const std::string& name) const {

@@ -170,12 +170,17 @@ void addSidewalks(Builder& b, double x0, double x1) {
   }
 }
 
-void addBuildings(Builder& b, double x0, double x1, double side) {
+void Builder::transformFrom(std::size_t first, const Eigen::Isometry3d& transform) {
+  for (std::size_t i = first; i < scene.objects.size(); ++i) scene.objects[i].transform(transform);
+}
+
+void addBuildings(Builder& b, double x0, double x1, double side, double hard_end) {
   auto& rng = b.rng;
   double x = x0;
   while (x < x1) {
     if (rng.chance(0.22)) {
       const double gap = rng.uniform(3.0, 9.0);
+      if (x + gap > hard_end) break;
       if (rng.chance(0.5)) {
         auto& fence = b.add(b.numbered("fence"), kFence, placement(x + 0.5 * gap, side * 13.6, 0));
         fence.parts.push_back(part(makeBox({0, 0, 0.8}, {gap, 0.05, 1.5}), kFence, rng.uniform(0.2, 0.4)));
@@ -186,6 +191,7 @@ void addBuildings(Builder& b, double x0, double x1, double side) {
       continue;
     }
     const double len = rng.uniform(8.0, 28.0), setback = 13.5 + rng.uniform(0.0, 2.5);
+    if (x + len > hard_end) break;
     const double depth = rng.uniform(8.0, 16.0), height = rng.uniform(5.0, 21.0);
     const double wall = rng.uniform(0.15, 0.45);
     auto& building =

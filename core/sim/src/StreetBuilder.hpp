@@ -5,6 +5,7 @@
 // street is described in StreetScene.hpp.
 
 #include <Eigen/Geometry>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -42,10 +43,14 @@ struct Motion {
 
 class Builder {
  public:
-  explicit Builder(uint32_t seed) : rng(hashKeys(seed, 0x5CE4E)) {}
+  // `stream` keys the random numbers, so that other streets of one seed differ from the demo's.
+  explicit Builder(uint32_t seed, uint64_t stream = 0x5CE4E) : rng(hashKeys(seed, stream)) {}
 
+  // The reference stays valid until the next add.
   SceneObject& add(std::string name, uint16_t semantic, const Eigen::Isometry3d& pose,
                    const Motion& motion = {}, bool has_instance = true);
+  // Moves the objects added from index `first` on: new = transform * old.
+  void transformFrom(std::size_t first, const Eigen::Isometry3d& transform);
   std::string numbered(const std::string& kind) { return kind + "-" + std::to_string(++count[kind]); }
 
   Scene scene;
@@ -75,8 +80,10 @@ void addBush(Builder& b, double x, double y, double z);
 void addRoad(Builder& b);
 // Sidewalks and terrain on both sides over x in [x0, x1].
 void addSidewalks(Builder& b, double x0, double x1);
-// Building blocks, alleys, fences and bushes on one side (side +1 left, -1 right).
-void addBuildings(Builder& b, double x0, double x1, double side);
+// Building blocks, alleys, fences and bushes on one side (side +1 left, -1 right), from x0 on
+// until one passes x1; none reaches past `hard_end` (a cross street).
+void addBuildings(Builder& b, double x0, double x1, double side,
+                  double hard_end = std::numeric_limits<double>::infinity());
 // Lamp posts, signs and trees (trees not within `keep_clear`).
 void addSidewalkFurniture(Builder& b, double x0, double x1, double side,
                           const std::vector<Interval>& keep_clear);

@@ -16,6 +16,7 @@ constexpr uint16_t kRoad = 40;
 constexpr uint16_t kSidewalk = 48;
 constexpr uint16_t kBuilding = 50;
 constexpr uint16_t kFence = 51;
+constexpr uint16_t kOtherStructure = 52;  // walls
 constexpr uint16_t kLaneMarking = 60;
 constexpr uint16_t kVegetation = 70;
 constexpr uint16_t kTrunk = 71;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 namespace dor::sim {
 
@@ -17,6 +18,13 @@ inline uint64_t mix64(uint64_t x) {
 
 inline uint64_t hashKeys(uint64_t a, uint64_t b, uint64_t c = 0, uint64_t d = 0) {
   return mix64(mix64(mix64(mix64(a) ^ b) ^ c) ^ d);
+}
+
+// A stable key for a name (FNV-1a), to key random streams by case or sensor.
+inline uint64_t hashName(const std::string& name) {
+  uint64_t h = 1469598103934665603ULL;
+  for (const char c : name) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
+  return h;
 }
 
 class Rng {

@@ -6,8 +6,8 @@
 
 #include "dor/sim/Scene.hpp"
 #include "dor/sim/SceneConfig.hpp"
-#include "dor/sim/Sequence.hpp"
 #include "dor/sim/SensorProfile.hpp"
+#include "dor/sim/Sequence.hpp"
 
 namespace dor::sim {
 

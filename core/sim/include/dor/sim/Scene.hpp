@@ -34,6 +34,8 @@ struct SceneObject {
 
   Eigen::Isometry3d poseAt(double t) const;  // t in s
   Aabb localBounds() const;                  // over all parts, object frame
+  // Re-expresses the object in another frame: new = transform * old.
+  void transform(const Eigen::Isometry3d& transform);
 };
 
 // A part placed in the scene frame at one instant, ready for ray casting.
