@@ -4,6 +4,9 @@ add_executable(dor_sim_tests
   LidarTest.cpp
   SequenceTest.cpp
   KittiWriterTest.cpp
+  SensorProfileTest.cpp
+  ScenariosTest.cpp
+  MatrixTest.cpp
 )
 if(NOT DEFINED DOR_SHARED_DATA)
   set(DOR_SHARED_DATA ${CMAKE_CURRENT_SOURCE_DIR}/../../../shared/data)

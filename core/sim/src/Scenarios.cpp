@@ -278,8 +278,9 @@ const std::vector<CaseEntry>& cases() {
        [](Case& c) {
          c.ego(c.around(4, 1));
          const double xj = c.around(24, 3);
-         c.car("car-crossing-right", {xj + kInnerLaneY, -c.around(6, 2), M_PI / 2, c.around(10, 2)});
-         c.car("car-crossing-left", {xj - kInnerLaneY, c.around(7, 2), -M_PI / 2, c.around(10, 2)});
+         // In the junction during the frames: each reaches the ego's lane within 0.5 s.
+         c.car("car-crossing-right", {xj + kInnerLaneY, -c.around(5, 1.5), M_PI / 2, c.around(10, 2)});
+         c.car("car-crossing-left", {xj - kInnerLaneY, c.around(2, 1.5), -M_PI / 2, c.around(10, 2)});
          c.cyclist("cyclist-crossing", {xj + kOuterLaneY, -c.around(10, 2), M_PI / 2, c.around(5, 1)});
          c.walker("pedestrian-crossing", {xj + 11.0, -c.around(6, 2), M_PI / 2, c.around(1.3, 0.15)});
          return c.junction(xj);
@@ -296,16 +297,18 @@ const std::vector<CaseEntry>& cases() {
          c.ego(c.around(4, 1));
          const double yaw = c.rng.chance(0.5) ? 0.0 : M_PI, speed = c.around(1.35, 0.15);
          const double x0 = c.around(14, 3), row = c.around(1.15, 0.15);
+         c.reserveParking(-1, x0 - 6, x0 + 9);  // a stretch without parked cars, where the group shows
          for (int i = 0; i < 5; ++i)
            c.walker("walker-" + std::to_string(i + 1),
                     {x0 + (i / 2) * row + c.around(0, 0.1), i % 2 ? -11.1 : -10.4, yaw,
                      speed + c.around(0, 0.05), 0, kSidewalkTop});
-         const double xc = c.around(22, 3), yc = -c.around(5, 1.5);
+         // Two abreast, two rows, staggered: partly hidden behind one another.
+         const double xc = c.around(19, 2), yc = -c.around(5, 1.5);
          c.reserveParking(-1, xc - 4, xc + 4);
          c.reserveParking(1, xc - 4, xc + 4);
          for (int i = 0; i < 4; ++i)
            c.walker("crosser-" + std::to_string(i + 1),
-                    {xc + (i % 2) * 0.75, yc - (i / 2) * 0.9 + c.around(0, 0.1), M_PI / 2,
+                    {xc + (i % 2) * 0.8, yc - (i / 2) * 0.9 - (i % 2) * 0.45 + c.around(0, 0.1), M_PI / 2,
                      speed + c.around(0, 0.1)});
          const double xs = c.around(10, 3);
          for (int i = 0; i < 3; ++i)

@@ -54,6 +54,7 @@ GeneratedFrame castFrame(const SceneConfig& config, const Scene& scene, const Ei
   const auto parts = scene.partsAt(time);
   LidarScan merged =
       scan(RayCaster(parts, pose.translation()), pose, config.lidar, hashKeys(config.seed, 0x11DA2, index));
+  g.sensor_points.push_back(merged.cloud->size());
   for (std::size_t k = 0; k < config.rig.size(); ++k) {
     const auto& sensor = config.rig[k];
     const Eigen::Isometry3d sensor_pose = pose * sensor.pose;
@@ -66,6 +67,7 @@ GeneratedFrame castFrame(const SceneConfig& config, const Scene& scene, const Ei
       merged.cloud->push_back(q);
     }
     merged.labels.insert(merged.labels.end(), s.labels.begin(), s.labels.end());
+    g.sensor_points.push_back(s.cloud->size());
   }
   g.frame.cloud = merged.cloud;
   g.frame.has_intensity = true;

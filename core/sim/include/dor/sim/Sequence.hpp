@@ -45,6 +45,7 @@ struct GeneratedFrame {
   // after another, sensor_origin between them (see frameOrigin in SensorProfile.hpp).
   dor::Frame frame;
   std::vector<uint32_t> labels;                        // SemanticKITTI packed, one per point
+  std::vector<std::size_t> sensor_points;              // points of each sensor, primary first
   Eigen::Matrix4d pose = Eigen::Matrix4d::Identity();  // LiDAR pose in the sequence frame
   double time = 0.0;                                   // s
 };
