@@ -34,12 +34,12 @@ TEST(MatrixCommand, QuickWritesEveryCellAndRun) {
   for (const char* heading : {"## Overall", "## By sensor", "## By case", "## By pose noise",
                               "## Worst cells by DA", "## Worst cells by SA", "## Every cell"})
     EXPECT_NE(md.find(heading), std::string::npos) << heading;
-  // 2 sensors x 3 cases x 1 noise level: a row each in the cell table, one in the sensors' table;
+  // 2 sensors x 3 cases x 1 noise level: a row each in the cell table, one in the sensor slice;
   // all 6 cells are among the worst 10 by DA and by SA.
   EXPECT_EQ(countLines(md, "| 6 | "), 2);
   EXPECT_EQ(countLines(md, "| 7 | "), 0);
   for (const char* sensor : {"hdl-64e", "vlp-16"}) {
-    EXPECT_EQ(countLines(md, std::string("| ") + sensor + " | "), 3 + 1) << sensor;
+    EXPECT_EQ(countLines(md, std::string("| ") + sensor + " | "), 3 + 1 + 1) << sensor;
     for (const char* scenario : {"ego-fast", "oncoming", "pedestrian-group"})
       EXPECT_NE(md.find(std::string("| ") + sensor + " | " + scenario + " | none | 1 | "), std::string::npos);
   }

@@ -79,7 +79,9 @@ TEST(Scenarios, EveryCaseHasMoversAndStaticClutter) {
     for (const uint16_t c : {label::kRoad, label::kBuilding, label::kCar, label::kPole, label::kVegetation})
       EXPECT_TRUE(classes.count(c)) << info.name << ": no point of class " << c;
     for (const uint32_t l : a.labels)
-      if (label::isMoving(label::semanticOf(l))) ASSERT_NE(label::instanceOf(l), 0) << info.name;
+      if (label::isMoving(label::semanticOf(l))) {
+        ASSERT_NE(label::instanceOf(l), 0) << info.name;
+      }
   }
   EXPECT_THROW(generateScenario("nope", 1, sensorProfile("vlp-16"), kTimes), std::invalid_argument);
 }

@@ -148,6 +148,44 @@ nlohmann::json summaryJson(const Summary& s) {
           {"cells", s.cells}};
 }
 
+// What the cells are made of.
+void sensorsAndCases(std::ostringstream& md, const MatrixSpec& spec) {
+  md << "## Sensors\n\n| sensor | beams | azimuth step (deg) | range noise (m) | dropout | mount height (m) "
+        "| "
+        "|\n|---|---|---|---|---|---|---|\n";
+  bool rig = false;
+  for (const auto& name : spec.sensors) {
+    const SensorProfile& p = sensorProfile(name);
+    std::size_t beams = beamElevations(p.lidar).size();
+    for (const auto& s : p.rig) beams += beamElevations(s.lidar).size();
+    rig = rig || !p.rig.empty();
+    md << "| " << p.name << " | " << beams << " | " << fixed(p.lidar.azimuth_res_deg, 3) << " | "
+       << fixed(p.lidar.range_noise, 3) << " | " << fixed(p.lidar.dropout, 2) << " | "
+       << fixed(p.lidar.mount_height, 2) << " | " << p.description << " |\n";
+  }
+  md << "\n";
+  if (rig)
+    md << "A rig's sensors are each cast from their own origin and merged into one cloud in the upper "
+          "sensor's "
+          "frame; the frame's one sensor origin (the pipeline takes one per frame) is the mean of the "
+          "sensors' "
+          "positions, which halves the worst parallax between a point's own sensor and the origin its "
+          "visibility "
+          "is judged from.\n\n";
+  md << "## Cases\n\nEach a street (or a junction) with parked cars, trees, poles and buildings, its movers "
+        "jittered per seed (positions, speeds, sizes).\n\n| case | |\n|---|---|\n";
+  for (const auto& info : scenarios())
+    if (std::find(spec.cases.begin(), spec.cases.end(), info.name) != spec.cases.end())
+      md << "| " << info.name << " | " << info.description << " |\n";
+  md << "\nPose noise: the B-to-A transform handed to the pipeline is the true one moved by exactly the "
+        "level's translation and rotation, about directions drawn per run:";
+  for (const auto& name : spec.noises) {
+    const PoseNoise& n = poseNoise(name);
+    md << " " << n.name << " (" << n.translation << " m, " << n.rotation_deg << " deg)";
+  }
+  md << ".\n\n";
+}
+
 }  // namespace
 
 std::string matrixMarkdown(const MatrixResult& result, int worst) {
@@ -169,6 +207,7 @@ std::string matrixMarkdown(const MatrixResult& result, int worst) {
         "frame A, correct when at least half of their points are on the right side. A cell pools its runs' "
         "points; overall and slice figures are means over cells.\n\n";
 
+  sensorsAndCases(md, spec);
   md << "## Overall\n\n| " << scoreHeader() << " | cells |\n|---|---|---|---|---|---|---|\n| "
      << scoreColumns(overall) << " | " << overall.cells << " |\n\n";
   int sa_pass = 0, da_pass = 0, da_cells = 0;

@@ -206,13 +206,13 @@ const std::vector<CaseEntry>& cases() {
          mixedTraffic(c);
          return c.street();
        }},
-      {{"ego-slow", "ego at 2 m/s through the same traffic"},
+      {{"ego-slow", "ego at 2 m/s; a car ahead, an oncoming car, a cyclist, a pedestrian"},
        [](Case& c) {
          c.ego(c.around(2, 0.3));
          mixedTraffic(c);
          return c.street();
        }},
-      {{"ego-fast", "ego at 15 m/s through the same traffic"},
+      {{"ego-fast", "ego at 15 m/s; a car ahead, an oncoming car, a cyclist, a pedestrian"},
        [](Case& c) {
          c.ego(c.around(15, 1.5));
          mixedTraffic(c);
