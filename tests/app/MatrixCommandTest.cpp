@@ -87,3 +87,19 @@ TEST(MatrixCommand, BadNamesExitTwoNamingTheKnownOnes) {
     EXPECT_FALSE(fs::exists(dir / "t.md")) << args;
   }
 }
+
+// Every numeric parameter of the groups, scaled, against the defaults' run; booleans left out.
+TEST(MatrixCommand, SensitivityListsEachNumericParameterOfTheGroups) {
+  TempDir dir;
+  const auto r = runDor(
+      "matrix --quick --sensors hdl-64e --cases ego-fast --sensitivity --groups decision.growth --factors "
+      "0.5,2 "
+      "--out " +
+      (dir / "sensitivity.md"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string md = readText(dir / "sensitivity.md");
+  EXPECT_NE(md.find("| parameter | default | x0.5 | ΔSA | ΔDA | x2 | ΔSA | ΔDA |"), std::string::npos) << md;
+  EXPECT_EQ(countLines(md, "| decision.growth."), 3) << md;
+  EXPECT_EQ(md.find("decision.growth.enabled"), std::string::npos);
+  EXPECT_NE(md.find("| decision.growth.shadow_depth | 2 | 1 | "), std::string::npos) << md;
+}

@@ -10,6 +10,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include "FindByName.hpp"
 #include "MatrixScores.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/sim/Random.hpp"
@@ -39,13 +40,7 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 void checkNames(const MatrixSpec& spec) {
   for (const auto& s : spec.sensors) sensorProfile(s);
   for (const auto& n : spec.noises) poseNoise(n);
-  for (const auto& c : spec.cases) {
-    const auto& known = scenarios();
-    if (std::none_of(known.begin(), known.end(), [&](const ScenarioInfo& i) { return i.name == c; })) {
-      SceneConfig unused;
-      buildScenario(c, 0, unused);  // throws, naming the known cases
-    }
-  }
+  for (const auto& c : spec.cases) findByName(scenarios(), c, "case");
   if (spec.sensors.empty() || spec.cases.empty() || spec.noises.empty() || spec.seeds.empty() ||
       spec.gaps.empty())
     throw std::invalid_argument("the matrix needs at least one sensor, case, noise level, seed and gap");
@@ -107,12 +102,7 @@ const std::vector<PoseNoise>& poseNoiseLevels() {
 }
 
 const PoseNoise& poseNoise(const std::string& name) {
-  std::string known;
-  for (const auto& n : poseNoiseLevels()) {
-    if (n.name == name) return n;
-    known += (known.empty() ? "" : ", ") + n.name;
-  }
-  throw std::invalid_argument("unknown pose noise '" + name + "' (known: " + known + ")");
+  return findByName(poseNoiseLevels(), name, "pose noise");
 }
 
 Eigen::Matrix4d perturbTransform(const Eigen::Matrix4d& b_to_a, const PoseNoise& noise, uint64_t seed) {

@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <functional>
-#include <stdexcept>
 #include <utility>
 
+#include "FindByName.hpp"
 #include "StreetBuilder.hpp"
 #include "dor/sim/Labels.hpp"
 
@@ -378,15 +378,9 @@ const std::vector<ScenarioInfo>& scenarios() {
 }
 
 Scene buildScenario(const std::string& name, uint32_t seed, SceneConfig& config) {
-  std::string known;
-  for (const auto& entry : cases()) {
-    if (entry.info.name == name) {
-      Case c(name, seed, config);
-      return entry.build(c);
-    }
-    known += (known.empty() ? "" : ", ") + entry.info.name;
-  }
-  throw std::invalid_argument("unknown case '" + name + "' (known: " + known + ")");
+  const ScenarioInfo& info = findByName(scenarios(), name, "case");
+  Case c(name, seed, config);
+  return cases()[static_cast<std::size_t>(&info - scenarios().data())].build(c);
 }
 
 GeneratedSequence generateScenario(const std::string& name, uint32_t seed, const SensorProfile& sensor,

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+
+#include "FindByName.hpp"
 
 namespace dor::sim {
 namespace {
@@ -87,12 +88,7 @@ const std::vector<SensorProfile>& sensorProfiles() {
 }
 
 const SensorProfile& sensorProfile(const std::string& name) {
-  std::string known;
-  for (const auto& p : sensorProfiles()) {
-    if (p.name == name) return p;
-    known += (known.empty() ? "" : ", ") + p.name;
-  }
-  throw std::invalid_argument("unknown sensor '" + name + "' (known: " + known + ")");
+  return findByName(sensorProfiles(), name, "sensor");
 }
 
 void applyProfile(const SensorProfile& profile, SceneConfig& config) {
