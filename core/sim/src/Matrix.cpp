@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -152,6 +153,7 @@ std::vector<MatrixResult> runMatrix(const MatrixSpec& spec, const std::vector<Pi
                                     const MatrixProgress& progress) {
   checkNames(spec);
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   // Per variant and sensor, checked before anything runs.
   std::vector<std::vector<PipelineParams>> params(variants.size());
   for (std::size_t v = 0; v < variants.size(); ++v) {
@@ -210,7 +212,11 @@ std::vector<MatrixResult> runMatrix(const MatrixSpec& spec, const std::vector<Pi
     });
   });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (auto& r : out) r.wall_seconds = wall;
+  const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  for (auto& r : out) {
+    r.wall_seconds = wall;
+    r.cpu_seconds = cpu;
+  }
   return out;
 }
 

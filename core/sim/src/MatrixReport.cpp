@@ -197,7 +197,8 @@ std::string matrixMarkdown(const MatrixResult& result, int worst) {
      << ". Pose noise: " << joined(spec.noises) << ".\n\n"
      << "Seeds " << joinedNumbers(spec.seeds) << ", gaps " << joinedNumbers(spec.gaps) << " s: " << all.size()
      << " cells, " << result.runs.size() << " frame pairs, " << fixed(result.wall_seconds, 0)
-     << " s wall time. Pipeline parameters: " << paramsLine(spec) << "; "
+     << " s wall time (" << fixed(result.cpu_seconds, 0)
+     << " s of CPU). Pipeline parameters: " << paramsLine(spec) << "; "
      << (spec.sensor_resolution ? "range image cells widened to a coarser sensor's line spacing"
                                 : "the same parameters for every sensor")
      << ".\n\n"
@@ -307,6 +308,7 @@ nlohmann::json matrixJson(const MatrixResult& result) {
             {"sensor_resolution", spec.sensor_resolution},
             {"slow_speed", spec.slow_speed}}},
           {"wall_seconds", result.wall_seconds},
+          {"cpu_seconds", result.cpu_seconds},
           {"overall", summaryJson(summarize(result))},
           {"cells", cell_list},
           {"runs", runs}};

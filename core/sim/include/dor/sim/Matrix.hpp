@@ -88,6 +88,7 @@ struct MatrixResult {
   MatrixSpec spec;
   std::vector<MatrixRun> runs;  // ordered by sensor, case, noise, seed, gap
   double wall_seconds = 0.0;
+  double cpu_seconds = 0.0;  // of the whole process while it ran, every thread
 };
 
 // `progress(done, total)` is called after each run, from worker threads.
