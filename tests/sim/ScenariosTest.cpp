@@ -86,6 +86,15 @@ TEST(Scenarios, EveryCaseHasMoversAndStaticClutter) {
   EXPECT_THROW(generateScenario("nope", 1, sensorProfile("vlp-16"), kTimes), std::invalid_argument);
 }
 
+TEST(Scenarios, ObjectNamesAreUnique) {
+  for (const auto& info : scenarios()) {
+    SceneConfig config;
+    std::set<std::string> names;
+    for (const auto& o : buildScenario(info.name, 3, config).objects)
+      EXPECT_TRUE(names.insert(o.name).second) << info.name << ": " << o.name << " twice";
+  }
+}
+
 // Same seed, same scene; another seed moves things around.
 TEST(Scenarios, DeterministicPerSeedAndJitteredAcrossSeeds) {
   for (const auto& [name, mover] :

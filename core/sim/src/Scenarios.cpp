@@ -74,8 +74,8 @@ class Case {
   void reserveParking(double side, double lo, double hi) { parking_[side > 0].push_back({lo, hi}); }
   void keepTreesClear(double side, double lo, double hi) { trees_[side > 0].push_back({lo, hi}); }
 
-  // A row of parked cars on one side from x, each `gap` m after the last; returns the widest
-  // car's half width.
+  // A row of `count` parked cars on one side from x, 0.8 to 2 m apart; returns the widest car's
+  // half width.
   double parkedRow(const std::string& name, double side, double x, int count) {
     const double x_start = x;
     double half_width = 0.0;
@@ -113,8 +113,8 @@ class Case {
   Scene junction(double xj) {
     const double corner = kJunctionHalf + (kSidewalkEnd - kKerbY);
     addRoad(b);
-    addSidewalks(b, kStreetBegin, xj - corner);
-    addSidewalks(b, xj + corner, kStreetEnd);
+    addSidewalks(b, kStreetBegin, xj - corner, "-west");
+    addSidewalks(b, xj + corner, kStreetEnd, "-east");
     for (const double side : {-1.0, 1.0}) {
       addBuildings(b, kStreetBegin, xj - corner - 1.0, side, xj - corner - 1.0);
       addBuildings(b, xj + corner + 1.0, kStreetEnd, side);
@@ -127,8 +127,8 @@ class Case {
     for (const double arm : {1.0, -1.0}) {  // north (+y), south (-y)
       const std::size_t first = b.scene.objects.size();
       for (const double side : {-1.0, 1.0}) {
-        const std::string s = side > 0 ? "left" : "right";
-        auto& walk = b.add("cross-sidewalk-" + s, kSidewalk, Eigen::Isometry3d::Identity(), Motion{}, false);
+        const std::string s = std::string(arm > 0 ? "north-" : "south-") + (side > 0 ? "left" : "right");
+        auto& walk = b.add("sidewalk-" + s, kSidewalk, Eigen::Isometry3d::Identity(), Motion{}, false);
         walk.parts.push_back(
             part(makeBox({0.5 * (kKerbY + kArmLength), side * 0.5 * (kKerbY + kSidewalkEnd), -0.175},
                          {kArmLength - kKerbY, kSidewalkEnd - kKerbY, 0.65}),

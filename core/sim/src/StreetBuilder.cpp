@@ -155,10 +155,10 @@ void addRoad(Builder& b) {
       part(makePlane(Vector3d::Zero(), Vector3d::UnitZ()), kRoad, 0.28, Pattern::LaneMarkings));
 }
 
-void addSidewalks(Builder& b, double x0, double x1) {
+void addSidewalks(Builder& b, double x0, double x1, const std::string& suffix) {
   const double cx = 0.5 * (x0 + x1), len = x1 - x0;
   for (const double side : {-1.0, 1.0}) {
-    const std::string s = side > 0 ? "left" : "right";
+    const std::string s = (side > 0 ? "left" : "right") + suffix;
     auto& walk = b.add("sidewalk-" + s, kSidewalk, Eigen::Isometry3d::Identity(), Motion{}, false);
     walk.parts.push_back(
         part(makeBox({cx, side * 0.5 * (kKerbY + kSidewalkEnd), -0.175}, {len, kSidewalkEnd - kKerbY, 0.65}),

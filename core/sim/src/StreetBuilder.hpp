@@ -78,8 +78,8 @@ void addTree(Builder& b, double x, double y);
 void addBush(Builder& b, double x, double y, double z);
 // The road plane with its lane markings; infinite, so one per scene.
 void addRoad(Builder& b);
-// Sidewalks and terrain on both sides over x in [x0, x1].
-void addSidewalks(Builder& b, double x0, double x1);
+// Sidewalks and terrain on both sides over x in [x0, x1], named "sidewalk-left<suffix>", ...
+void addSidewalks(Builder& b, double x0, double x1, const std::string& suffix = "");
 // Building blocks, alleys, fences and bushes on one side (side +1 left, -1 right), from x0 on
 // until one passes x1; none reaches past `hard_end` (a cross street).
 void addBuildings(Builder& b, double x0, double x1, double side,
