@@ -9,3 +9,4 @@ void addEvalCommand(CLI::App& app);
 void addCleanCommand(CLI::App& app);
 void addParamsCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
+void addMatrixCommand(CLI::App& app);

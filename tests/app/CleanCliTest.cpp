@@ -17,7 +17,7 @@
 
 #include "../core/CleanTestUtil.hpp"
 #include "../sim/SimTestUtil.hpp"
-#include "RunDor.hpp"
+#include "CliTestUtil.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/sim/KittiWriter.hpp"
 #ifdef DOR_HAVE_BAG
@@ -26,7 +26,7 @@
 
 namespace fs = std::filesystem;
 using dor::sim::test::readBytes;
-using dor::sim::test::TempDir;
+using SimTempDir = dor::sim::test::TempDir;
 
 namespace {
 
@@ -90,7 +90,7 @@ TEST(Clean, CleansEveryScanAndPrintsProgressAndThroughput) {
   EXPECT_EQ(report["input"]["kitti"], fs::absolute(d.sequence).string());
   EXPECT_GT(report["totals"]["labels"]["dynamic"].get<int>(), 1000);
 
-  TempDir copy("clean_again");
+  SimTempDir copy("clean_again");
   fs::copy(d.cleaned, copy.path(), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
   const auto again = runDor("clean --kitti " + d.sequence + " --out " + copy.str());
   ASSERT_EQ(again.code, 0) << again.out;
@@ -100,7 +100,7 @@ TEST(Clean, CleansEveryScanAndPrintsProgressAndThroughput) {
 TEST(Clean, FourShardsAndAMergeGiveTheSameBytesAsOneRun) {
   const auto& d = drive();
   ASSERT_EQ(d.run.code, 0) << d.run.out;
-  TempDir four("clean_four");
+  SimTempDir four("clean_four");
   for (int k = 0; k < 4; ++k) {
     const auto shard = runDor("clean --kitti " + d.sequence + " --out " + four.str() + " --shard " +
                               std::to_string(k) + "/4");
@@ -120,7 +120,7 @@ TEST(Clean, FourShardsAndAMergeGiveTheSameBytesAsOneRun) {
 TEST(Clean, AKilledRunResumesToTheSameBytes) {
   const auto& d = drive();
   ASSERT_EQ(d.run.code, 0) << d.run.out;
-  TempDir killed("clean_killed");
+  SimTempDir killed("clean_killed");
   const std::string out = killed.str();
   const pid_t child = fork();
   if (child == 0) {
@@ -151,7 +151,7 @@ TEST(Clean, AKilledRunResumesToTheSameBytes) {
 
 TEST(Clean, BadInputsExitTwoNamingTheProblem) {
   const auto& d = drive();
-  TempDir out("clean_bad");
+  SimTempDir out("clean_bad");
   const std::string sequence = " --kitti " + d.sequence + " --out " + out.str();
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"clean --kitti " + out.str() + "/none --out " + out.str(), "/none: no such folder"},
@@ -195,7 +195,7 @@ TEST(Clean, EvalScoresTheMapAsTheDynamicMapBenchmarkDoes) {
   EXPECT_EQ(runDor("eval --map " + d.cleaned).out, r.out);
 
   // A map merged with a vote holds fewer of the points the scans removed elsewhere.
-  TempDir voted("clean_voted");
+  SimTempDir voted("clean_voted");
   fs::copy(d.cleaned, voted.path(), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
   ASSERT_EQ(runDor("clean --merge " + voted.str() + " --map-vote 0.1").code, 0);
   const auto v = runDor("eval --map " + voted.str());
@@ -207,7 +207,7 @@ TEST(Clean, EvalScoresTheMapAsTheDynamicMapBenchmarkDoes) {
 #ifdef DOR_HAVE_BAG
 // A generated drive, written both as a KITTI folder and as a bag.
 struct BagDrive {
-  TempDir dir{"clean_bag"};
+  SimTempDir dir{"clean_bag"};
   std::string kitti = (dir.path() / "seq").string();
   std::string bag = (dir.path() / "drive.bag").string();
   BagDrive() {
@@ -234,7 +234,7 @@ std::size_t sameLabels(const std::string& a, const std::string& b) {
 
 TEST(Bag, RunReadsAPairFromABagWithItsPoses) {
   const auto& d = bagDrive();
-  TempDir out("bag_run");
+  SimTempDir out("bag_run");
   const auto fromBag = runDor("run --bag " + d.bag + " --topic /points --pose-topic /tf --pair 1 2 --out " +
                               out.str() + "/bag");
   ASSERT_EQ(fromBag.code, 0) << fromBag.out;
@@ -252,7 +252,7 @@ TEST(Bag, RunReadsAPairFromABagWithItsPoses) {
 
 TEST(Bag, CleanAndMergeReadTheBag) {
   const auto& d = bagDrive();
-  TempDir out("bag_clean");
+  SimTempDir out("bag_clean");
   const auto r = runDor("clean --bag " + d.bag + " --topic /points --pose-topic /odom --out " + out.str() +
                         " --shard 0/2");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -273,7 +273,7 @@ TEST(Bag, CleanAndMergeReadTheBag) {
 
 TEST(Bag, BadBagInputsExitTwoNamingTheProblem) {
   const auto& d = bagDrive();
-  TempDir out("bag_bad");
+  SimTempDir out("bag_bad");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"run --bag " + d.bag + " --topic /velodyne --pair 0 1 --out " + out.str(),
        d.bag +

@@ -1,28 +1,15 @@
 // The `dor` command line, run as a user runs it.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 
-#include "RunDor.hpp"
+#include "CliTestUtil.hpp"
 #include "dor/core/Params.hpp"
 #include "dor/core/PointCloudIO.hpp"
 
-namespace fs = std::filesystem;
-
 namespace {
-
-struct TempDir {
-  fs::path path = fs::temp_directory_path() / ("dor_cli_" + std::to_string(std::random_device{}()));
-  TempDir() { fs::create_directories(path); }
-  ~TempDir() { fs::remove_all(path); }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
 
 const std::string kSequence = std::string(DOR_SHARED_DATA) + "/kitti-odometry/sequences/00";
 

@@ -6,7 +6,7 @@ namespace dor::sim {
 
 Eigen::Isometry3d SceneObject::poseAt(double t) const {
   Eigen::Isometry3d p = pose;
-  p.translation() += velocity * t;
+  p.translation() += velocity * t + 0.5 * t * t * acceleration;
   return p;
 }
 
@@ -45,11 +45,14 @@ std::vector<WorldPart> Scene::partsAt(double t) const {
   return out;
 }
 
+void SceneObject::transform(const Eigen::Isometry3d& transform) {
+  pose = transform * pose;
+  velocity = transform.linear() * velocity;
+  acceleration = transform.linear() * acceleration;
+}
+
 void Scene::transform(const Eigen::Isometry3d& transform) {
-  for (auto& object : objects) {
-    object.pose = transform * object.pose;
-    object.velocity = transform.linear() * object.velocity;
-  }
+  for (auto& object : objects) object.transform(transform);
 }
 
 int Scene::find(const std::string& name) const {

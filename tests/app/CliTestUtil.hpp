@@ -1,12 +1,17 @@
 #pragma once
 
+// Runs the `dor` binary as a user does, in a temporary folder.
+
 #include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <random>
 #include <string>
 
-// Runs the `dor` under test (DOR_BIN) as a user would, from a shell.
+namespace fs = std::filesystem;
+
 struct Run {
   int code = -1;
   std::string out;  // stdout and stderr
@@ -22,3 +27,10 @@ inline Run runDor(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+struct TempDir {
+  fs::path path = fs::temp_directory_path() / ("dor_cli_" + std::to_string(std::random_device{}()));
+  TempDir() { fs::create_directories(path); }
+  ~TempDir() { fs::remove_all(path); }
+  std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
