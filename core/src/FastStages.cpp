@@ -306,6 +306,7 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
       std::uint32_t begin, end;
       double gap2;  // to the leaf's box
       const Box* box;
+      bool identical;  // every point the same
     };
     std::vector<Range> ranges;
     std::vector<float> boxes, gaps;  // per range: lo x, y, z, hi x, y, z (planes of ranges.size())
@@ -338,6 +339,9 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
         scan(b, xs[i], ys[i], zs[i], near0, near1, true);
         reach = std::max(reach, static_cast<double>(b[found - 1]));
       }
+      // Every query has its k + 1 neighbours at distance 0 already (many copies of a point):
+      // nothing can come nearer, and the search below would scan every copy.
+      if (reach == 0) continue;
       // Every point that can beat a bound lies within `reach` of the leaf's box. The margins
       // here and below cover rounding of float distances against double gaps.
       const double reach2 = reach * (1 + 1e-5) + 1e-30;
@@ -353,8 +357,11 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
           stack.push_back(node.right), stack.push_back(node.left);
           continue;
         }
-        if (node.begin < near0) ranges.push_back({node.begin, std::min(node.end, near0), gap, &node.box});
-        if (node.end > near1) ranges.push_back({std::max(node.begin, near1), node.end, gap, &node.box});
+        const bool identical = std::equal(node.box.lo, node.box.lo + 3, node.box.hi);
+        if (node.begin < near0)
+          ranges.push_back({node.begin, std::min(node.end, near0), gap, &node.box, identical});
+        if (node.end > near1)
+          ranges.push_back({std::max(node.begin, near1), node.end, gap, &node.box, identical});
       }
       // Nearest first, so that the bounds shrink early; boxes in planes for a vectorised cull.
       std::sort(ranges.begin(), ranges.end(), [](const Range& a, const Range& b) { return a.gap2 < b.gap2; });
@@ -374,9 +381,23 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
           const float gz = std::max(std::max(boxes[2 * r + j] - qz, qz - boxes[5 * r + j]), 0.f);
           gaps[j] = gx * gx + gy * gy + gz * gz;
         }
-        for (std::size_t j = 0; j < r; ++j)
-          if (gaps[j] <= b[found - 1] * (1 + 1e-5f) + 1e-30f)
-            scan(b, qx, qy, qz, ranges[j].begin, ranges[j].end, false);
+        for (std::size_t j = 0; j < r; ++j) {
+          if (!(gaps[j] <= b[found - 1] * (1 + 1e-5f) + 1e-30f)) continue;
+          if (ranges[j].identical) {
+            // Copies of one point: offering more than `found` of them changes nothing.
+            const std::uint32_t p = ranges[j].begin;
+            const float dx = qx - xs[p], dy = qy - ys[p], dz = qz - zs[p];
+            float copies[kChunk];
+            std::fill_n(copies, kChunk, dx * dx + dy * dy + dz * dz);
+            for (std::size_t left = std::min<std::size_t>(ranges[j].end - p, found); left > 0;) {
+              const auto count = static_cast<std::uint32_t>(std::min<std::size_t>(left, kChunk));
+              offerBelow(b, width, found, copies, count);
+              left -= count;
+            }
+            continue;
+          }
+          scan(b, qx, qy, qz, ranges[j].begin, ranges[j].end, false);
+        }
         score[i] = static_cast<float>(sumOfRoots(b + 1, found - 1) / k);
       }
     }

@@ -2,50 +2,101 @@
 
 #include <nanoflann.hpp>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
 namespace dor {
 
 namespace {
 
+// Ordinary searches consider at most ~150 nodes (nanoflann asks worstDist() once per node it
+// considers); one past this budget is among many copies of a point.
+constexpr int kBudget = 256;
+
 // Keeps only the nearest point, and starts with the bound as its radius so the search prunes
-// everything farther from the start.
+// everything farther from the start. A point at distance 0 ends the search, as nothing can beat
+// it. Past the budget, a search either gives up (to be redone on the tree without copies) or, on
+// that tree, skips parts at the current distance to a relative 1e-5 (points all at one distance):
+// the point found is then at most that much farther than the nearest.
 class NearestWithin {
  public:
-  explicit NearestWithin(float radius2) : radius2_(radius2) {}
+  NearestWithin(float radius2, bool giveUp) : radius2_(radius2), giveUp_(giveUp) {}
   bool addPoint(float distance2, std::uint32_t index) {
     if (distance2 <= radius2_) radius2_ = distance2, index_ = static_cast<int>(index);
-    return true;
+    return distance2 > 0;
   }
-  float worstDist() const { return radius2_; }
+  float worstDist() const {
+    if (++considered_ <= kBudget) return radius2_;
+    return giveUp_ ? -INFINITY : radius2_ * (1 - 1e-5f);
+  }
   bool full() const { return true; }
   int index() const { return index_; }
+  bool overBudget() const { return considered_ > kBudget; }
 
  private:
   float radius2_;
+  bool giveUp_;
   int index_ = -1;
+  mutable int considered_ = 0;
 };
 
 }  // namespace
 
-struct PointIndex::Tree : nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointIndex>,
-                                                              PointIndex, 3, std::uint32_t> {
-  using KDTreeSingleIndexAdaptor::KDTreeSingleIndexAdaptor;
+struct PointIndex::Tree
+    : nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PointIndex::Points>,
+                                          PointIndex::Points, 3, std::uint32_t> {
+  explicit Tree(const Points& points)
+      : KDTreeSingleIndexAdaptor(3, points, nanoflann::KDTreeSingleIndexAdaptorParams(16)) {}
 };
 
-PointIndex::PointIndex(const Cloud& cloud, const Indices& indices) : ids_(indices) {
-  points_.reserve(indices.size());
-  for (int i : indices) points_.push_back(cloud[static_cast<std::size_t>(i)].getVector3fMap());
-  tree_ = std::make_unique<Tree>(3, *this, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+PointIndex::PointIndex(const Cloud& cloud, const Indices& indices) {
+  points_.ids = indices;
+  points_.xyz.reserve(indices.size());
+  for (int i : indices) points_.xyz.push_back(cloud[static_cast<std::size_t>(i)].getVector3fMap());
+  tree_ = std::make_unique<Tree>(points_);
 }
 
 PointIndex::~PointIndex() = default;
 
+const PointIndex::Tree& PointIndex::uniqueTree() const {
+  std::call_once(uniqueOnce_, [this] {
+    // Sorted by the coordinates' bits (exact equality, a total order even for NaN), the first of
+    // each run of copies kept.
+    std::vector<std::pair<std::array<std::uint32_t, 3>, std::uint32_t>> keyed(points_.xyz.size());
+    for (std::size_t n = 0; n < keyed.size(); ++n) {
+      std::memcpy(keyed[n].first.data(), points_.xyz[n].data(), sizeof keyed[n].first);
+      keyed[n].second = static_cast<std::uint32_t>(n);
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (std::size_t k = 0; k < keyed.size(); ++k) {
+      if (k > 0 && keyed[k].first == keyed[k - 1].first) continue;
+      unique_.xyz.push_back(points_.xyz[keyed[k].second]);
+      unique_.ids.push_back(points_.ids[keyed[k].second]);
+    }
+    uniqueTree_ = std::make_unique<Tree>(unique_);
+    hasUnique_ = true;
+  });
+  return *uniqueTree_;
+}
+
 PointIndex::Neighbour PointIndex::nearestWithin(const Eigen::Vector3f& p, float maxDistance) const {
-  if (points_.empty()) return {};
-  NearestWithin result(maxDistance * maxDistance);
-  tree_->findNeighbors(result, p.data(), nanoflann::SearchParams());
+  if (empty()) return {};
+  const float radius2 = maxDistance * maxDistance;
+  NearestWithin result(radius2, true);
+  const Points* points = &points_;
+  // Once copies showed, every search goes to the tree without them.
+  if (!hasUnique_) tree_->findNeighbors(result, p.data(), nanoflann::SearchParams());
+  if (hasUnique_ || result.overBudget()) {
+    result = NearestWithin(radius2, false);
+    uniqueTree().findNeighbors(result, p.data(), nanoflann::SearchParams());
+    points = &unique_;
+  }
   if (result.index() < 0) return {};
   const auto n = static_cast<std::size_t>(result.index());
-  return {ids_[n], (points_[n] - p).squaredNorm()};
+  return {points->ids[n], (points->xyz[n] - p).squaredNorm()};
 }
 
 }  // namespace dor

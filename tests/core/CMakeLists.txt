@@ -8,6 +8,7 @@ add_executable(dor_core_tests
   KittiEndToEndTest.cpp
   SceneAccuracyTest.cpp
   FastStagesTest.cpp
+  DegenerateCloudTest.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/EgoMotionTest.cpp)
   target_sources(dor_core_tests PRIVATE EgoMotionTest.cpp)

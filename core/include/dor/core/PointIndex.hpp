@@ -1,7 +1,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "dor/core/Frame.hpp"
@@ -11,6 +13,9 @@ namespace dor {
 // Nearest-neighbour search over a subset of a cloud. The change stage asks it for one neighbour
 // within a bound hundreds of thousands of times, where pcl::search::KdTree's per-query overhead
 // dominated; this is a plain k-d tree over a packed copy of the points.
+// Many copies of one point would make a search near them visit every copy (a tie with each);
+// the first search that takes far longer than any ordinary one builds a second tree holding each
+// point once, and that search and all later ones use it.
 class PointIndex {
  public:
   struct Neighbour {
@@ -25,23 +30,32 @@ class PointIndex {
 
   // The nearest indexed point no farther than `maxDistance` from `p`.
   Neighbour nearestWithin(const Eigen::Vector3f& p, float maxDistance) const;
-  bool empty() const { return points_.empty(); }
+  bool empty() const { return points_.ids.empty(); }
 
-  // Interface the k-d tree reads its points through.
-  std::size_t kdtree_get_point_count() const { return points_.size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const {
-    return points_[i][static_cast<Eigen::Index>(dim)];
-  }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
+  // Points as the k-d tree reads them.
+  struct Points {
+    std::vector<Eigen::Vector3f> xyz;
+    Indices ids;  // cloud index of each
+    std::size_t kdtree_get_point_count() const { return xyz.size(); }
+    float kdtree_get_pt(std::size_t i, std::size_t dim) const {
+      return xyz[i][static_cast<Eigen::Index>(dim)];
+    }
+    template <class Box>
+    bool kdtree_get_bbox(Box&) const {
+      return false;
+    }
+  };
 
  private:
   struct Tree;
-  std::vector<Eigen::Vector3f> points_;
-  Indices ids_;
+  const Tree& uniqueTree() const;
+
+  Points points_;
   std::unique_ptr<Tree> tree_;
+  mutable std::once_flag uniqueOnce_;
+  mutable Points unique_;  // each point once
+  mutable std::unique_ptr<Tree> uniqueTree_;
+  mutable std::atomic<bool> hasUnique_{false};
 };
 
 }  // namespace dor
