@@ -21,6 +21,10 @@ void InputOptions::addTo(CLI::App& app) {
                  "a PCD VIEWPOINT is the sensor's pose in a world frame both files share (pose), or its "
                  "place in the file's own coordinates, used as the sensor origin (origin)")
       ->check(CLI::IsMember({"pose", "origin"}));
+  app.add_option("--max-points", spec.max_points,
+                 "refuse a frame of more points, before reading it (a run needs about 300 bytes a point)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
 }
 
 dor::InputSpec InputOptions::resolve() const {

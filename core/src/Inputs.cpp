@@ -1,6 +1,8 @@
 #include "dor/core/Inputs.hpp"
 
 #include <Eigen/LU>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "dor/core/EgoMotion.hpp"
@@ -9,6 +11,33 @@
 #include "dor/core/Transforms.hpp"
 
 namespace dor {
+namespace {
+
+// Drivers of organised clouds (Ouster, Velodyne) write "no return" as a point at exactly
+// (0, 0, 0). Those become NaN, so that every stage skips them as it skips non-finite points, and
+// the run warns how many of each it dropped. A frame with no usable point is an error.
+void dropInvalidPoints(Frame& frame, std::vector<std::string>& warnings) {
+  if (frame.size() == 0) throw std::runtime_error(frame.source + ": no points");
+  std::size_t noReturn = 0, nonFinite = 0;
+  for (auto& p : *frame.cloud) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+      ++nonFinite;
+    } else if (p.x == 0 && p.y == 0 && p.z == 0) {
+      p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+      ++noReturn;
+    }
+  }
+  if (noReturn + nonFinite == 0) return;
+  frame.cloud->is_dense = false;
+  const std::string counts = std::to_string(noReturn) + " at (0, 0, 0) (no return) and " +
+                             std::to_string(nonFinite) + " with NaN or infinite coordinates";
+  if (noReturn + nonFinite == frame.size())
+    throw std::runtime_error(frame.source + ": no usable points (" + counts + ")");
+  warnings.push_back(frame.source + ": " + counts + " dropped of " + std::to_string(frame.size()) +
+                     " points (labelled noise)");
+}
+
+}  // namespace
 
 FramePair loadFramePair(const InputSpec& spec) {
   FramePair pair;
@@ -18,17 +47,18 @@ FramePair loadFramePair(const InputSpec& spec) {
     if (!spec.a.empty() || !spec.b.empty())
       throw std::runtime_error("give either a sequence folder or two files, not both");
     sequence = openKittiSequence(spec.kitti);
-    pair.a = readKittiBin(sequence->scanPath(spec.index_a));
-    pair.b = readKittiBin(sequence->scanPath(spec.index_b));
+    pair.a = readKittiBin(sequence->scanPath(spec.index_a), spec.max_points);
+    pair.b = readKittiBin(sequence->scanPath(spec.index_b), spec.max_points);
     if (sequence->times.size() > std::max(spec.index_a, spec.index_b)) {
       pair.a.timestamp = sequence->times[spec.index_a];
       pair.b.timestamp = sequence->times[spec.index_b];
     }
   } else {
     if (spec.a.empty() || spec.b.empty()) throw std::runtime_error("two input frames are needed (A and B)");
-    pair.a = readFrame(spec.a);
-    pair.b = readFrame(spec.b);
+    pair.a = readFrame(spec.a, spec.max_points);
+    pair.b = readFrame(spec.b, spec.max_points);
   }
+  for (Frame* f : {&pair.a, &pair.b}) dropInvalidPoints(*f, pair.warnings);
   if (spec.viewpoint == InputSpec::Viewpoint::Origin)
     for (Frame* f : {&pair.a, &pair.b})
       if (f->viewpoint) {

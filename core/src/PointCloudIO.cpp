@@ -10,9 +10,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,6 +25,17 @@ namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& problem) {
   throw std::runtime_error(path + ": " + problem);
+}
+
+// Refuses a frame of `points` points before any of them is read.
+void checkPointCount(const std::string& path, std::uint64_t points, std::size_t maxPoints) {
+  if (points <= maxPoints) return;
+  const double gigabytes = static_cast<double>(points) * kRunBytesPerPoint / 1e9;
+  std::ostringstream need;
+  need << std::fixed << std::setprecision(gigabytes < 10 ? 1 : 0) << gigabytes;
+  fail(path, std::to_string(points) + " points, more than --max-points " + std::to_string(maxPoints) +
+                 "; a run on frames this size needs about " + need.str() +
+                 " GB of memory (raise --max-points if the machine has it)");
 }
 
 std::uintmax_t fileSize(const std::string& path) {
@@ -88,7 +102,7 @@ struct PcdHeader {
   std::uint64_t dataOffset = 0;
 };
 
-PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size) {
+PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size, std::size_t maxPoints) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open");
   PcdHeader h;
@@ -159,6 +173,7 @@ PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size) {
   if (!sawWidth) fail(path, "PCD header has no WIDTH");
   if (!sawPoints) h.points = width * height;
   if (h.points != width * height) fail(path, "PCD POINTS disagrees with WIDTH x HEIGHT");
+  checkPointCount(path, h.points, maxPoints);
   std::uint64_t pointSize = 0;
   for (std::size_t i = 0; i < h.sizes.size(); ++i) {
     if (h.sizes[i] <= 0 || h.sizes[i] > 8 || h.counts[i] <= 0 || h.counts[i] > 1 << 20)
@@ -198,7 +213,7 @@ std::size_t plyTypeSize(const std::string& type) {
   return it == sizes.end() ? 0 : it->second;
 }
 
-void checkPlyHeader(const std::string& path, std::uintmax_t size) {
+void checkPlyHeader(const std::string& path, std::uintmax_t size, std::size_t maxPoints) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) fail(path, "not a PLY file");
@@ -241,8 +256,11 @@ void checkPlyHeader(const std::string& path, std::uintmax_t size) {
       const std::uint64_t remaining = size - static_cast<std::uint64_t>(in.tellg());
       if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
         fail(path, "unknown PLY format '" + format + "'");
-      if (format != "ascii" && vertexFirst && !variable && vertexSize > 0 &&
-          vertices > remaining / vertexSize)
+      checkPointCount(path, vertices, maxPoints);
+      // An ascii vertex takes at least a digit and a separator per property.
+      const std::uint64_t minVertexSize = format == "ascii" ? 2 * props.size() : vertexSize;
+      if ((format == "ascii" || (vertexFirst && !variable)) && minVertexSize > 0 &&
+          vertices > remaining / minVertexSize)
         fail(path, "PLY header claims " + std::to_string(vertices) + " vertices but the file is too short");
       return;
     }
@@ -252,14 +270,15 @@ void checkPlyHeader(const std::string& path, std::uintmax_t size) {
 
 }  // namespace
 
-Frame readKittiBin(const std::string& path) {
+Frame readKittiBin(const std::string& path, std::size_t maxPoints) {
   const auto size = fileSize(path);
   if (size % 16 != 0)
     fail(path, "size " + std::to_string(size) +
                    " bytes is not a multiple of 16 (KITTI .bin is float32 x, y, z, reflectance)");
+  const std::size_t n = size / 16;
+  checkPointCount(path, n, maxPoints);
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open");
-  const std::size_t n = size / 16;
   std::vector<float> raw(n * 4);
   if (!in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(size)))
     fail(path, "read error");
@@ -276,9 +295,9 @@ Frame readKittiBin(const std::string& path) {
   return frame;
 }
 
-Frame readPcd(const std::string& path) {
+Frame readPcd(const std::string& path, std::size_t maxPoints) {
   const auto size = fileSize(path);
-  const PcdHeader header = parsePcdHeader(path, size);
+  const PcdHeader header = parsePcdHeader(path, size, maxPoints);
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
@@ -298,9 +317,9 @@ Frame readPcd(const std::string& path) {
   return frame;
 }
 
-Frame readPly(const std::string& path) {
+Frame readPly(const std::string& path, std::size_t maxPoints) {
   const auto size = fileSize(path);
-  checkPlyHeader(path, size);
+  checkPlyHeader(path, size, maxPoints);
   pcl::PCLPointCloud2 blob;
   pcl::PLYReader reader;
   Eigen::Vector4f origin;
@@ -311,49 +330,108 @@ Frame readPly(const std::string& path) {
   return frameFromBlob(blob, path);
 }
 
-Frame readFrame(const std::string& path) {
+Frame readFrame(const std::string& path, std::size_t maxPoints) {
   const std::string ext = lowerExtension(path);
-  if (ext == ".bin") return readKittiBin(path);
-  if (ext == ".pcd") return readPcd(path);
-  if (ext == ".ply") return readPly(path);
+  if (ext == ".bin") return readKittiBin(path, maxPoints);
+  if (ext == ".pcd") return readPcd(path, maxPoints);
+  if (ext == ".ply") return readPly(path, maxPoints);
   fileSize(path);
   fail(path, "unknown point cloud format '" + ext + "' (expected .bin, .pcd or .ply)");
 }
 
-void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
-  const fs::path target(path);
+namespace {
+
+// Temporaries of writes in progress, so that a process ending on a signal can remove them. The
+// mutex also covers the renames, so none happens once abandonWritesInProgress() holds it. Never
+// destroyed: the thread ending the process may still use it while main() returns.
+struct PendingWrites {
+  std::mutex mutex;
+  std::set<fs::path> temporaries;
+};
+PendingWrites& pendingWrites() {
+  static auto* pending = new PendingWrites;
+  return *pending;
+}
+
+fs::path temporaryFor(const fs::path& target) {
   std::random_device rd;
-  const fs::path tmp =
-      target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(rd()));
-  try {
-    {
-      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-      if (!out) fail(path, "cannot write (" + tmp.string() + ")");
-      write(out);
-      out.flush();
-      if (!out) fail(path, "write error");
-    }
-    fs::rename(tmp, target);
-  } catch (...) {
+  return target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(rd()));
+}
+
+void removeTemporaries(std::vector<fs::path>& temporaries) {
+  auto& pending = pendingWrites();
+  const std::lock_guard<std::mutex> lock(pending.mutex);
+  for (const auto& tmp : temporaries) {
     std::error_code ec;
     fs::remove(tmp, ec);
+    pending.temporaries.erase(tmp);
+  }
+  temporaries.clear();
+}
+
+}  // namespace
+
+void writeFilesAtomically(const std::vector<FileToWrite>& files, const ProgressObserver* progress) {
+  auto& pending = pendingWrites();
+  std::vector<fs::path> temporaries;
+  try {
+    for (const auto& file : files) {
+      if (progress && progress->cancelRequested()) throw Cancelled{};
+      const fs::path tmp = temporaryFor(file.path);
+      {
+        // Known before it exists, so that it never remains unknown.
+        const std::lock_guard<std::mutex> lock(pending.mutex);
+        pending.temporaries.insert(tmp);
+        temporaries.push_back(tmp);
+      }
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) fail(file.path, "cannot write (" + tmp.string() + ")");
+      file.write(out);
+      out.flush();
+      if (!out) fail(file.path, "write error");
+    }
+    if (progress && progress->cancelRequested()) throw Cancelled{};
+    const std::lock_guard<std::mutex> lock(pending.mutex);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      std::error_code ec;
+      fs::rename(temporaries[i], files[i].path, ec);
+      if (ec)
+        fail(files[i].path, "cannot rename " + temporaries[i].string() + " into place: " + ec.message());
+      pending.temporaries.erase(temporaries[i]);
+    }
+  } catch (...) {
+    removeTemporaries(temporaries);
     throw;
   }
 }
 
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  writeFilesAtomically({{path, write}});
+}
+
+void abandonWritesInProgress() {
+  auto& pending = pendingWrites();
+  pending.mutex.lock();  // held until the process ends
+  for (const auto& tmp : pending.temporaries) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+  }
+}
+
+void writePcd(std::ostream& out, const Cloud& cloud) {
+  out << "# .PCD v0.7 - written by DOR\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\n"
+         "TYPE F F F F\nCOUNT 1 1 1 1\nWIDTH "
+      << cloud.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << cloud.size() << "\nDATA binary\n";
+  std::vector<float> raw(cloud.size() * 4);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    raw[4 * i] = cloud[i].x, raw[4 * i + 1] = cloud[i].y, raw[4 * i + 2] = cloud[i].z;
+    raw[4 * i + 3] = cloud[i].intensity;
+  }
+  out.write(reinterpret_cast<const char*>(raw.data()), static_cast<std::streamsize>(raw.size() * 4));
+}
+
 void writePcd(const std::string& path, const Cloud& cloud) {
-  writeFileAtomically(path, [&](std::ostream& out) {
-    out << "# .PCD v0.7 - written by DOR\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\n"
-           "TYPE F F F F\nCOUNT 1 1 1 1\nWIDTH "
-        << cloud.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << cloud.size()
-        << "\nDATA binary\n";
-    std::vector<float> raw(cloud.size() * 4);
-    for (std::size_t i = 0; i < cloud.size(); ++i) {
-      raw[4 * i] = cloud[i].x, raw[4 * i + 1] = cloud[i].y, raw[4 * i + 2] = cloud[i].z;
-      raw[4 * i + 3] = cloud[i].intensity;
-    }
-    out.write(reinterpret_cast<const char*>(raw.data()), static_cast<std::streamsize>(raw.size() * 4));
-  });
+  writeFileAtomically(path, [&](std::ostream& out) { writePcd(out, cloud); });
 }
 
 void writeKittiBin(const std::string& path, const Cloud& cloud) {
@@ -367,10 +445,12 @@ void writeKittiBin(const std::string& path, const Cloud& cloud) {
   });
 }
 
+void writeLabels(std::ostream& out, const std::vector<std::uint8_t>& labels) {
+  out.write(reinterpret_cast<const char*>(labels.data()), static_cast<std::streamsize>(labels.size()));
+}
+
 void writeLabels(const std::string& path, const std::vector<std::uint8_t>& labels) {
-  writeFileAtomically(path, [&](std::ostream& out) {
-    out.write(reinterpret_cast<const char*>(labels.data()), static_cast<std::streamsize>(labels.size()));
-  });
+  writeFileAtomically(path, [&](std::ostream& out) { writeLabels(out, labels); });
 }
 
 std::vector<std::uint8_t> readLabels(const std::string& path) {

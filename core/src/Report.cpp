@@ -79,27 +79,50 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
   return report;
 }
 
-void writeRunOutputs(const std::string& dir, const FramePair& pair, const PipelineResult& result,
-                     const PipelineParams& params) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot create output folder");
-  const std::vector<std::string> names = {"static_a.pcd", "dynamic_a.pcd", "labels_a.bin", "labels_b.bin",
-                                          "report.json"};
-  for (const auto& name : names) {
+namespace {
+const char* const kRunOutputs[] = {"static_a.pcd", "dynamic_a.pcd", "labels_a.bin", "labels_b.bin",
+                                   "report.json"};
+}  // namespace
+
+void refuseOutputsOverInputs(const std::string& dir, const std::vector<std::string>& inputs) {
+  for (const char* name : kRunOutputs) {
     const fs::path out = fs::path(dir) / name;
-    for (const auto& input : {pair.a.source, pair.b.source})
-      if (fs::exists(out) && fs::exists(input) && fs::equivalent(out, input, ec))
-        throw std::runtime_error(out.string() + ": is an input file; choose another output folder");
+    std::error_code ec;
+    for (const auto& input : inputs)
+      if (!input.empty() && fs::equivalent(out, input, ec))
+        throw std::runtime_error(out.string() + ": is one of the inputs; choose another output folder");
   }
+}
+
+void writeRunOutputs(const std::string& dir, const FramePair& pair, const PipelineResult& result,
+                     const PipelineParams& params, ProgressObserver* progress) {
+  refuseOutputsOverInputs(dir, {pair.a.source, pair.b.source});
+  if (progress) {
+    if (progress->cancelRequested()) throw Cancelled{};
+    progress->stageStarted("writing");
+  }
+  std::error_code ec;
+  const bool created = fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) throw std::runtime_error(dir + ": cannot create output folder");
+  // A folder made for outputs that were never written goes again.
+  struct RemoveIfEmpty {
+    const std::string& dir;
+    bool armed;
+    ~RemoveIfEmpty() {
+      std::error_code ec;
+      if (armed && fs::is_empty(dir, ec)) fs::remove(dir, ec);
+    }
+  } cleanup{dir, created};
   const auto staticCloud = result.staticScene(pair.a, params.keep_noise);
   const auto dynamicCloud = result.removedPoints(pair.a, params.keep_noise);
   const std::string report = makeReport(pair, result, params).dump(2) + "\n";
-  writePcd((fs::path(dir) / "static_a.pcd").string(), *staticCloud);
-  writePcd((fs::path(dir) / "dynamic_a.pcd").string(), *dynamicCloud);
-  writeLabels((fs::path(dir) / "labels_a.bin").string(), result.a.labels);
-  writeLabels((fs::path(dir) / "labels_b.bin").string(), result.b.labels);
-  writeFileAtomically((fs::path(dir) / "report.json").string(), [&](std::ostream& out) { out << report; });
+  const auto path = [&](const char* name) { return (fs::path(dir) / name).string(); };
+  writeFilesAtomically({{path(kRunOutputs[0]), [&](std::ostream& out) { writePcd(out, *staticCloud); }},
+                        {path(kRunOutputs[1]), [&](std::ostream& out) { writePcd(out, *dynamicCloud); }},
+                        {path(kRunOutputs[2]), [&](std::ostream& out) { writeLabels(out, result.a.labels); }},
+                        {path(kRunOutputs[3]), [&](std::ostream& out) { writeLabels(out, result.b.labels); }},
+                        {path(kRunOutputs[4]), [&](std::ostream& out) { out << report; }}},
+                       progress);
 }
 
 void overrideClusterDecision(PipelineResult& result, int clusterId, bool dynamic) {

@@ -115,6 +115,44 @@ TEST(Cli, BadInputsExitTwoNamingTheProblemAndWriteNothing) {
   }
 }
 
+TEST(Cli, AnOutputThatIsAnInputIsRefusedBeforeTheRun) {
+  TempDir dir;
+  writePair(dir);
+  fs::create_directories(dir / "out");
+  fs::copy(dir / "a.bin", dir / "out/labels_a.bin");
+  std::ofstream(dir / "out/report.json") << "{}";
+  const std::string before =
+      std::string(std::istreambuf_iterator<char>(std::ifstream(dir / "out/labels_a.bin").rdbuf()), {});
+  for (const auto& inputs :
+       {" --a " + (dir / "out/labels_a.bin") + " --b " + (dir / "b.bin"),
+        " --a " + (dir / "a.bin") + " --b " + (dir / "b.bin") + " --params " + (dir / "out/report.json")}) {
+    const auto r = runDor("run" + inputs + " --out " + (dir / "out") + " --align off");
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("is one of the inputs; choose another output folder"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("total"), std::string::npos) << r.out;  // refused before the run
+  }
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(std::ifstream(dir / "out/labels_a.bin").rdbuf()), {}),
+            before);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir / "out"), fs::directory_iterator()), 2);
+}
+
+TEST(Cli, EmptyAndOversizedFramesExitTwoNamingTheFile) {
+  TempDir dir;
+  writePair(dir);
+  std::ofstream(dir / "empty.bin");
+  const std::string b = " --b " + (dir / "b.bin"), out = " --out " + (dir / "out");
+  auto r = runDor("run --a " + (dir / "empty.bin") + b + out);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("empty.bin: no points"), std::string::npos) << r.out;
+  r = runDor("run --a " + (dir / "a.bin") + b + out + " --max-points 1000");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("a.bin: " + std::to_string(fs::file_size(dir / "a.bin") / 16) +
+                       " points, more than --max-points 1000; a run on frames this size needs about "),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 TEST(Cli, KittiPairRunAndEval) {
   if (!fs::exists(kSequence))
     GTEST_SKIP() << "no KITTI data at " << kSequence << " (only in the project's workspace)";

@@ -1,6 +1,7 @@
 add_executable(dor_core_tests
   ParamsTest.cpp
   PointCloudIOTest.cpp
+  InputsTest.cpp
   KittiTest.cpp
   EvaluationTest.cpp
   StagesTest.cpp

@@ -189,8 +189,9 @@ TEST(Inputs, WithoutTransformRegistrationOrIdentityWithAWarning) {
   auto pair = loadFramePair(spec);
   EXPECT_TRUE(pair.b_to_a.isIdentity());
   EXPECT_EQ(pair.transform.source, "identity");
-  ASSERT_EQ(pair.warnings.size(), 1u);
-  EXPECT_NE(pair.warnings[0].find("identity"), std::string::npos);
+  ASSERT_EQ(pair.warnings.size(), 2u);  // A's NaN point dropped, and the identity
+  EXPECT_NE(pair.warnings[0].find("1 with NaN"), std::string::npos);
+  EXPECT_NE(pair.warnings[1].find("identity"), std::string::npos);
   spec.align = InputSpec::Align::Auto;  // the default: register instead
   EXPECT_TRUE(loadFramePair(spec).transform.registered);
   spec.sensor_origin = Eigen::Vector3f(1.35f, 0, 1.6f);

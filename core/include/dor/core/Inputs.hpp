@@ -4,6 +4,7 @@
 #include <string>
 
 #include "dor/core/Pipeline.hpp"
+#include "dor/core/PointCloudIO.hpp"
 
 namespace dor {
 
@@ -24,11 +25,13 @@ struct InputSpec {
   // in the file's own coordinates (a cloud in a vehicle frame, the LiDAR 1.6 m up and 1.35 m
   // forward), which becomes that frame's sensor origin; B-to-A then comes from elsewhere.
   enum class Viewpoint { Pose, Origin } viewpoint = Viewpoint::Pose;
+  std::size_t max_points = kDefaultMaxPoints;  // a larger frame is refused before it is read
 };
 
 // Reads both frames and works out the B-to-A transform: the pose file, else the sequence's
-// poses, else both PCD VIEWPOINTs, else identity (with a warning). Throws std::runtime_error
-// naming the file on bad input.
+// poses, else both PCD VIEWPOINTs, else identity (with a warning). Points at (0, 0, 0) (no
+// return) become NaN; they and non-finite points are counted in the pair's warnings. Throws
+// std::runtime_error naming the file on bad input, an empty frame or one without usable points.
 FramePair loadFramePair(const InputSpec& spec);
 
 }  // namespace dor
