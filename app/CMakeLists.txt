@@ -4,6 +4,7 @@ add_executable(dor
   dor/EvalCommand.cpp
   dor/ParamsCommand.cpp
   dor/InputOptions.cpp
+  dor/Interrupt.cpp
 )
 target_include_directories(dor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dor PRIVATE ${DOR_WARNINGS})

@@ -1,4 +1,5 @@
 #include <QVTKOpenGLNativeWidget.h>
+#include <pcl/console/print.h>
 #include <QApplication>
 #include <QSurfaceFormat>
 #include <cstdlib>
@@ -10,6 +11,8 @@
 #include "dor/ui/SettingsKeys.hpp"
 
 int main(int argc, char** argv) {
+  // PCL's console messages (RANSAC's "sample points too similar") are not the user's business.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   CLI::App app{
       "dor-gui: inspect dynamic-object removal on a pair of LiDAR frames. Without input options it opens the "
       "built-in demo scene.",

@@ -4,3 +4,10 @@ target_compile_definitions(dor_cli_tests PRIVATE DOR_BIN="$<TARGET_FILE:dor>" DO
 target_link_libraries(dor_cli_tests PRIVATE dor_core GTest::gtest_main)
 add_dependencies(dor_cli_tests dor)
 gtest_discover_tests(dor_cli_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(dor_interrupt_tests InterruptTest.cpp)
+target_compile_options(dor_interrupt_tests PRIVATE ${DOR_WARNINGS})
+target_compile_definitions(dor_interrupt_tests PRIVATE DOR_BIN="$<TARGET_FILE:dor>")
+target_link_libraries(dor_interrupt_tests PRIVATE GTest::gtest_main)
+add_dependencies(dor_interrupt_tests dor)
+gtest_discover_tests(dor_interrupt_tests DISCOVERY_TIMEOUT 60)
