@@ -22,7 +22,7 @@ void addRunCommand(CLI::App& app) {
     dor::refuseOutputsOverInputs(*out, {spec.a, spec.b, spec.pose_b_to_a, spec.imu, options->paramsFile});
     const auto params = options->params();
     observer.stageStarted("reading");
-    const auto pair = dor::loadFramePair(spec);
+    const auto pair = dor::loadFramePair(spec, params.align);
     const auto result = dor::runPipeline(pair, params, &observer);
     dor::writeRunOutputs(*out, pair, result, params, &observer);
     for (const auto& w : result.warnings) std::cerr << "dor: warning: " << w << "\n";

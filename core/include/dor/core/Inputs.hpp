@@ -29,9 +29,10 @@ struct InputSpec {
 };
 
 // Reads both frames and works out the B-to-A transform: the pose file, else the sequence's
-// poses, else both PCD VIEWPOINTs, else identity (with a warning). Points at (0, 0, 0) (no
-// return) become NaN; they and non-finite points are counted in the pair's warnings. Throws
-// std::runtime_error naming the file on bad input, an empty frame or one without usable points.
-FramePair loadFramePair(const InputSpec& spec);
+// poses, else both PCD VIEWPOINTs, else registration with `align` (or identity, with a warning,
+// when registration is off). Points at (0, 0, 0) (no return) become NaN; they and non-finite
+// points are counted in the pair's warnings. Throws std::runtime_error naming the file on bad
+// input, an empty frame or one without usable points.
+FramePair loadFramePair(const InputSpec& spec, const AlignParams& align = {});
 
 }  // namespace dor
