@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # DOR set-up: installs what is missing (Debian 12, as root), configures, builds, then
 #   scripts/dor.sh run   opens dor-gui on the built-in demo scene
-#   scripts/dor.sh test  runs every test (GUI tests under Xvfb)
+#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); with CI=true or CHECKS=1 also
+#                        the sanitizer builds and the fuzzers (see checks() below)
 #   scripts/dor.sh build only builds
 # BUILD_DIR (default: build) and JOBS (default: nproc) can be set in the environment.
 set -euo pipefail
@@ -16,6 +17,7 @@ packages=(
   libeigen3-dev libpcl-dev libvtk9-qt-dev qtbase5-dev
   nlohmann-json3-dev libnanoflann-dev libcli11-dev libtbb-dev libgtest-dev libbenchmark-dev
   xvfb xauth libgl1-mesa-dri
+  clang-14 libclang-rt-14-dev
 )
 
 install_missing() {
@@ -46,6 +48,29 @@ with_display() {
   fi
 }
 
+# The checks CI adds to the tests, each in its own build folder next to $build:
+# - AddressSanitizer + UndefinedBehaviorSanitizer (clang): the core, the CLI, the GUI, their
+#   tests and the fuzz targets, every test run; then every fuzz target for FUZZ_TIME s (60);
+# - ThreadSanitizer: the tests of the core's parallel stages and of the GUI's background runner.
+checks() {
+  local asan=$build-asan tsan=$build-tsan
+  echo "== AddressSanitizer + UndefinedBehaviorSanitizer in $asan"
+  CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Release \
+    -DDOR_SANITIZE=address,undefined -DDOR_BUILD_FUZZERS=ON -DDOR_BUILD_BENCH=OFF
+  cmake --build "$asan" -j "$jobs"
+  (cd "$asan" && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$root/tests/sanitizers/lsan.supp \
+    with_display ctest --output-on-failure -j "$jobs")
+  echo "== fuzzing"
+  FUZZ_BUILD_DIR=$asan "$root/scripts/fuzz.sh" "${FUZZ_TIME:-60}"
+  echo "== ThreadSanitizer in $tsan"
+  CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$tsan" -DCMAKE_BUILD_TYPE=Release \
+    -DDOR_SANITIZE=thread -DDOR_BUILD_BENCH=OFF
+  cmake --build "$tsan" -j "$jobs" --target dor_core_tests dor_ui_tests
+  (cd "$tsan" && TSAN_OPTIONS="halt_on_error=1 suppressions=$root/tests/sanitizers/tsan.supp" \
+    QT_QPA_PLATFORM=offscreen ctest --output-on-failure -j "$jobs" -R "$tsan_tests")
+}
+tsan_tests='^(FastStages|Degenerate|Pipeline|EgoMotion|LiveRunner)'
+
 case "$mode" in
   build)
     install_missing
@@ -60,8 +85,8 @@ case "$mode" in
   test)
     install_missing
     configure_and_build
-    cd "$build"
-    with_display ctest --output-on-failure -j "$jobs"
+    (cd "$build" && with_display ctest --output-on-failure -j "$jobs")
+    if [ "${CI:-}" = true ] || [ "${CHECKS:-}" = 1 ]; then checks; fi
     ;;
   *)
     echo "usage: scripts/dor.sh [build|run|test]" >&2

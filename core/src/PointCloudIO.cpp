@@ -69,6 +69,17 @@ Frame frameFromBlob(pcl::PCLPointCloud2& blob, const std::string& path) {
     if (!hasField(blob, axis)) fail(path, std::string("no '") + axis + "' field");
   Frame frame;
   frame.source = path;
+  // PCL's readers do not check every malformed file; its conversion trusts the sizes (and takes
+  // the address of the first point even when there is none).
+  const std::uint64_t points = std::uint64_t{blob.width} * blob.height;
+  if (points == 0) return frame;
+  if (blob.row_step < std::uint64_t{blob.width} * blob.point_step ||
+      blob.data.size() < std::uint64_t{blob.row_step} * blob.height)
+    fail(path, "the data is shorter than the header says");
+  for (const auto& f : blob.fields)
+    if (std::uint64_t{f.offset} + pcl::getFieldSize(f.datatype) * std::max<std::uint32_t>(f.count, 1) >
+        blob.point_step)
+      fail(path, "field '" + f.name + "' lies outside its point");
   for (const char* alias : {"reflectance", "i", "intensities"}) {
     if (hasField(blob, "intensity")) break;
     for (auto& f : blob.fields)

@@ -1,0 +1,32 @@
+# libFuzzer targets, one per reader or parser (Fuzz.cpp), and the program writing their seed
+# corpora from a generated scene. scripts/fuzz.sh builds and runs them; each runs its seeds and
+# the reproducers of bugs found earlier (regressions/) as a test too.
+set(DOR_FUZZ_TARGETS kitti_bin pcd ply labels poses calib transform params imu)
+add_custom_target(dor_fuzzers)
+foreach(name ${DOR_FUZZ_TARGETS})
+  add_executable(fuzz_${name} Fuzz.cpp)
+  target_compile_definitions(fuzz_${name} PRIVATE DOR_FUZZ_TARGET="${name}")
+  target_compile_options(fuzz_${name} PRIVATE ${DOR_WARNINGS} -fsanitize=fuzzer)
+  target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_${name} PRIVATE dor_core)
+  add_dependencies(dor_fuzzers fuzz_${name})
+endforeach()
+
+add_executable(dor_fuzz_seeds Seeds.cpp)
+target_compile_options(dor_fuzz_seeds PRIVATE ${DOR_WARNINGS})
+target_link_libraries(dor_fuzz_seeds PRIVATE dor_core dor_sim)
+add_dependencies(dor_fuzzers dor_fuzz_seeds)
+
+if(DOR_BUILD_TESTS)
+  set(seeds ${CMAKE_BINARY_DIR}/fuzz/seeds)
+  add_test(NAME fuzz_seeds COMMAND dor_fuzz_seeds ${seeds})
+  set_tests_properties(fuzz_seeds PROPERTIES FIXTURES_SETUP fuzz_seeds)
+  foreach(name ${DOR_FUZZ_TARGETS})
+    set(inputs ${seeds}/${name})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+      list(APPEND inputs ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+    endif()
+    add_test(NAME fuzz_${name}_corpus COMMAND fuzz_${name} -runs=0 ${inputs})
+    set_tests_properties(fuzz_${name}_corpus PROPERTIES FIXTURES_REQUIRED fuzz_seeds)
+  endforeach()
+endif()
