@@ -17,7 +17,7 @@ namespace {
 // (0, 0, 0). Those become NaN, so that every stage skips them as it skips non-finite points, and
 // the run warns how many of each it dropped. A frame with no usable point is an error.
 void dropInvalidPoints(Frame& frame, std::vector<std::string>& warnings) {
-  if (frame.size() == 0) throw std::runtime_error(frame.source + ": no points");
+  if (frame.size() == 0) throw std::runtime_error(frame.source + ": no points (an empty frame)");
   std::size_t noReturn = 0, nonFinite = 0;
   for (auto& p : *frame.cloud) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {

@@ -60,7 +60,7 @@ TEST(Inputs, AnEmptyFrameIsAnErrorNamingTheFile) {
   std::ofstream(dir / "empty.pcd") << "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
                                       "WIDTH 0\nHEIGHT 1\nPOINTS 0\nDATA ascii\n";
   for (const char* name : {"empty.bin", "empty.pcd"})
-    EXPECT_EQ(loadError(specOf(dir, name)), (dir / name) + ": no points");
+    EXPECT_EQ(loadError(specOf(dir, name)), (dir / name) + ": no points (an empty frame)");
 }
 
 TEST(Inputs, NoReturnsAndNonFinitePointsAreDroppedCountedAndLabelledNoise) {
