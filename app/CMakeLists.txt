@@ -6,6 +6,7 @@ add_executable(dor
   dor/InputOptions.cpp
   dor/SequenceOptions.cpp
   dor/CleanCommand.cpp
+  dor/Interrupt.cpp
 )
 target_include_directories(dor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dor PRIVATE ${DOR_WARNINGS})

@@ -1,4 +1,5 @@
 #include <QVTKOpenGLNativeWidget.h>
+#include <pcl/console/print.h>
 #include <QApplication>
 #include <QSurfaceFormat>
 #include <cstdlib>
@@ -10,6 +11,8 @@
 #include "dor/ui/SettingsKeys.hpp"
 
 int main(int argc, char** argv) {
+  // PCL's console messages (RANSAC's "sample points too similar") are not the user's business.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   CLI::App app{
       "dor-gui: inspect dynamic-object removal on a pair of LiDAR frames. Without input options it opens the "
       "built-in demo scene.",
@@ -31,8 +34,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   headless.hasInputs = !inputs.spec.a.empty() || !inputs.spec.b.empty() || !inputs.spec.kitti.empty() ||
-                       inputs.bag.given() ||
-                       !inputs.pair.empty() || !inputs.spec.pose_b_to_a.empty() ||
+                       inputs.bag.given() || !inputs.pair.empty() || !inputs.spec.pose_b_to_a.empty() ||
                        !inputs.sensorOrigin.empty();
   if (headlessMode) return runHeadless(headless);
   if (!headless.out.empty()) {

@@ -16,8 +16,8 @@ class KittiScans final : public ScanSequence {
   std::string scanName(std::size_t i) const override {
     return std::filesystem::path(sequence_.scanPath(i)).stem().string();
   }
-  Frame readScan(std::size_t i) const override {
-    Frame frame = readKittiBin(sequence_.scanPath(i));
+  Frame read(std::size_t i, std::size_t maxPoints) const override {
+    Frame frame = readKittiBin(sequence_.scanPath(i), maxPoints);
     frame.timestamp = time(i);
     return frame;
   }

@@ -1,6 +1,7 @@
 add_executable(dor_core_tests
   ParamsTest.cpp
   PointCloudIOTest.cpp
+  InputsTest.cpp
   KittiTest.cpp
   EvaluationTest.cpp
   StagesTest.cpp
@@ -12,6 +13,7 @@ add_executable(dor_core_tests
   ScanResolutionTest.cpp
   SequenceCleanerTest.cpp
   VoxelMapTest.cpp
+  DegenerateCloudTest.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/EgoMotionTest.cpp)
   target_sources(dor_core_tests PRIVATE EgoMotionTest.cpp)

@@ -100,8 +100,12 @@ class BagScans final : public ScanSequence {
     return name;
   }
 
-  Frame readScan(std::size_t i) const override {
+  Frame read(std::size_t i, std::size_t maxPoints) const override {
     const auto message = instantiate(i);
+    const std::uint64_t points = std::uint64_t{message->width} * message->height;
+    if (points > maxPoints)
+      throw std::runtime_error(where(i) + ": " + std::to_string(points) + " points, more than --max-points " +
+                               std::to_string(maxPoints));
     Frame frame = frameFromPointCloud2(*message, where(i));
     frame.timestamp = header(i, message.get()).stamp;
     return frame;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "dor/core/Frame.hpp"
+#include "dor/core/PointCloudIO.hpp"
 
 namespace dor {
 
@@ -19,8 +20,11 @@ class ScanSequence {
   virtual std::size_t size() const = 0;
   // A name unique within the sequence, usable as a file stem ("000042").
   virtual std::string scanName(std::size_t i) const = 0;
-  // Safe to call from several threads at once. Throws std::runtime_error naming the source.
-  virtual Frame readScan(std::size_t i) const = 0;
+  // Safe to call from several threads at once. Throws std::runtime_error naming the source, also
+  // for a scan of more than `maxPoints` points.
+  Frame readScan(std::size_t i, std::size_t maxPoints = kDefaultMaxPoints) const {
+    return read(i, maxPoints);
+  }
   // The sensor's pose in a world frame all scans share, when the source has one for scan i.
   virtual std::optional<Eigen::Matrix4d> pose(std::size_t i) const = 0;
   virtual std::optional<double> time(std::size_t i) const = 0;  // s
@@ -28,6 +32,9 @@ class ScanSequence {
   virtual std::optional<std::vector<std::uint32_t>> groundTruth(std::size_t /*i*/) const { return {}; }
   // The folder or file it reads, for messages.
   virtual std::string source() const = 0;
+
+ protected:
+  virtual Frame read(std::size_t i, std::size_t maxPoints) const = 0;
 };
 
 // A KITTI odometry folder (see openKittiSequence): scans named by their file stem, poses from
