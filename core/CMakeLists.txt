@@ -9,10 +9,17 @@ add_library(dor_core STATIC
   src/Report.cpp
   src/Inputs.cpp
   src/Evaluation.cpp
+  src/HandDecisions.cpp
+  src/Presets.cpp
   src/FastStages.cpp
   src/EgoMotion.cpp
   src/PointIndex.cpp
 )
+# Presets are looked up in the installed share/dor/presets and in the source tree's resources/.
+include(GNUInstallDirs)
+set_property(SOURCE src/Presets.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  DOR_INSTALL_PRESET_DIR="${CMAKE_INSTALL_FULL_DATADIR}/dor/presets"
+  DOR_SOURCE_PRESET_DIR="${PROJECT_SOURCE_DIR}/resources/presets")
 target_include_directories(dor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(dor_core PRIVATE ${DOR_WARNINGS})
 target_link_libraries(dor_core PUBLIC Eigen3::Eigen dor_pcl nlohmann_json::nlohmann_json nanoflann::nanoflann Threads::Threads)

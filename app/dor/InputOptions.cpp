@@ -3,6 +3,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dor/core/Presets.hpp"
+
 void InputOptions::addTo(CLI::App& app) {
   app.add_option("--a", spec.a, "frame A (t1): .bin, .pcd or .ply");
   app.add_option("--b", spec.b, "frame B (t2): .bin, .pcd or .ply");
@@ -11,12 +13,18 @@ void InputOptions::addTo(CLI::App& app) {
   app.add_option("--pose-b-to-a", spec.pose_b_to_a,
                  "text file with the 3x4 or 4x4 row-major transform that maps B into A");
   app.add_option("--sensor-origin", sensorOrigin, "sensor origin X,Y,Z (m) in each frame's coordinates");
-  app.add_option("--params", paramsFile, "parameter JSON (see `dor params`)");
+  app.add_option("--params", paramsFile, "parameter JSON (see `dor params`); applies over --preset");
+  std::string names;
+  for (const auto& p : dor::listPresets()) names += (names.empty() ? "" : ", ") + p.name;
+  app.add_option("--preset", preset,
+                 "parameter preset by name (" + (names.empty() ? std::string("none found") : names) + ")");
   app.add_option("--imu", spec.imu, "IMU CSV (time,wx,wy,wz,vx,vy,vz) integrated into the B-to-A transform");
   app.add_option("--time-a", timeA, "time of frame A (s), for --imu");
   app.add_option("--time-b", timeB, "time of frame B (s), for --imu");
-  app.add_option("--align", align, "register B to A: auto (when no transform is given), refine, off")
-      ->check(CLI::IsMember({"auto", "refine", "off"}));
+  app.add_option("--align", align,
+                 "register B to A: auto (when no transform is given), refine (the given one), off (never), "
+                 "register (from identity, ignoring the given one), identity (a stationary sensor)")
+      ->check(CLI::IsMember({"auto", "refine", "off", "register", "identity"}));
   app.add_option("--viewpoint", viewpoint,
                  "a PCD VIEWPOINT is the sensor's pose in a world frame both files share (pose), or its "
                  "place in the file's own coordinates, used as the sensor origin (origin)")
@@ -27,9 +35,11 @@ dor::InputSpec InputOptions::resolve() const {
   dor::InputSpec out = spec;
   if (timeA) out.time_a = *timeA;
   if (timeB) out.time_b = *timeB;
-  out.align = align == "refine" ? dor::InputSpec::Align::Refine
-              : align == "off"  ? dor::InputSpec::Align::Off
-                                : dor::InputSpec::Align::Auto;
+  out.align = align == "refine"     ? dor::InputSpec::Align::Refine
+              : align == "off"      ? dor::InputSpec::Align::Off
+              : align == "register" ? dor::InputSpec::Align::Register
+              : align == "identity" ? dor::InputSpec::Align::Identity
+                                    : dor::InputSpec::Align::Auto;
   out.viewpoint = viewpoint == "origin" ? dor::InputSpec::Viewpoint::Origin : dor::InputSpec::Viewpoint::Pose;
   if (!pair.empty()) {
     if (spec.kitti.empty()) throw std::runtime_error("--pair needs --kitti");
@@ -53,5 +63,6 @@ dor::InputSpec InputOptions::resolve() const {
 }
 
 dor::PipelineParams InputOptions::params() const {
-  return paramsFile.empty() ? dor::PipelineParams{} : dor::loadParamsFile(paramsFile);
+  const dor::PipelineParams base = preset.empty() ? dor::PipelineParams{} : dor::loadPreset(preset);
+  return paramsFile.empty() ? base : dor::loadParamsFile(paramsFile, base);
 }

@@ -13,6 +13,7 @@ struct InputOptions {
   std::vector<std::size_t> pair;  // --pair I J
   std::string sensorOrigin;       // "X,Y,Z"
   std::string paramsFile;
+  std::string preset;  // a name of dor::listPresets(); --params applies over it
   std::optional<double> timeA, timeB;
   std::string align = "auto";
   std::string viewpoint = "pose";
@@ -20,5 +21,6 @@ struct InputOptions {
   void addTo(CLI::App& app);
   // Checks the combination and fills `spec`; throws std::runtime_error on a bad one.
   dor::InputSpec resolve() const;
+  // The preset (or the defaults) with the parameter file over it.
   dor::PipelineParams params() const;
 };

@@ -4,6 +4,7 @@
 
 #include "Commands.hpp"
 #include "InputOptions.hpp"
+#include "dor/core/HandDecisions.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/Report.hpp"
 
@@ -11,12 +12,23 @@ void addRunCommand(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "remove dynamic objects from a frame pair");
   auto options = std::make_shared<InputOptions>();
   auto out = std::make_shared<std::string>();
+  auto overrides = std::make_shared<std::string>();
   options->addTo(*cmd);
   cmd->add_option("--out", *out, "output folder")->required();
-  cmd->callback([options, out] {
+  cmd->add_option("--overrides", *overrides,
+                  "hand decisions (JSON, as dor-gui saves and exports them) applied to the result");
+  cmd->callback([options, out, overrides] {
     const auto params = options->params();
+    const auto decisions =
+        overrides->empty() ? dor::HandDecisionFile{} : dor::loadHandDecisionsFile(*overrides);
     const auto pair = dor::loadFramePair(options->resolve());
-    const auto result = dor::runPipeline(pair, params);
+    auto result = dor::runPipeline(pair, params);
+    const auto found = dor::applyHandDecisions(result, decisions.decisions);
+    for (std::size_t k = 0; k < found.size(); ++k)
+      if (found[k] < 0)
+        result.warnings.push_back(*overrides + ": hand decision " + std::to_string(k) + " (" +
+                                  std::to_string(decisions.decisions[k].indices.size()) + " points of " +
+                                  (decisions.decisions[k].frame == 0 ? "A" : "B") + ") matches no cluster");
     dor::writeRunOutputs(*out, pair, result, params);
     for (const auto& w : result.warnings) std::cerr << "dor: warning: " << w << "\n";
     const auto dynamicA = result.count(result.a, dor::PointLabel::Dynamic);

@@ -60,8 +60,13 @@ FramePair loadFramePair(const InputSpec& spec) {
     pair.b_to_a = pair.a.viewpoint->inverse() * *pair.b.viewpoint;
     how.source = "PCD viewpoints";
   }
+  if (spec.align == InputSpec::Align::Register || spec.align == InputSpec::Align::Identity) {
+    pair.b_to_a = Eigen::Matrix4d::Identity();
+    how.source = spec.align == InputSpec::Align::Identity ? "identity (chosen)" : "";
+  }
   const bool given = !how.source.empty();
-  if ((!given && spec.align == InputSpec::Align::Auto) || spec.align == InputSpec::Align::Refine) {
+  if ((!given && spec.align == InputSpec::Align::Auto) || spec.align == InputSpec::Align::Refine ||
+      spec.align == InputSpec::Align::Register) {
     const auto aligned = alignFrames(*pair.a.cloud, *pair.b.cloud, pair.b_to_a, AlignParams{});
     pair.b_to_a = aligned.b_to_a;
     how.registered = true;

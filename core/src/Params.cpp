@@ -159,7 +159,7 @@ PipelineParams paramsFromJson(const nlohmann::json& json, const PipelineParams& 
   return params;
 }
 
-PipelineParams loadParamsFile(const std::string& path) {
+PipelineParams loadParamsFile(const std::string& path, const PipelineParams& base) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open parameter file");
   nlohmann::json json;
@@ -169,7 +169,7 @@ PipelineParams loadParamsFile(const std::string& path) {
     throw std::runtime_error(path + ": invalid JSON: " + e.what());
   }
   try {
-    return paramsFromJson(json);
+    return paramsFromJson(json, base);
   } catch (const std::invalid_argument& e) {
     throw std::runtime_error(path + ": " + e.what());
   }

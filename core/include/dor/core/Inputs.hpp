@@ -17,8 +17,10 @@ struct InputSpec {
   std::string imu;                               // CSV of angular rate and velocity (see readImuCsv)
   std::optional<double> time_a, time_b;          // s, frame times for the IMU (default: times.txt)
   // Registration of B to A: Auto registers when no transform, pose or IMU is given (instead of
-  // identity); Refine also refines a given one; Off never registers.
-  enum class Align { Auto, Refine, Off } align = Align::Auto;
+  // identity); Refine also refines a given one; Off never registers (the given transform, or
+  // identity); Register registers from identity, ignoring a given transform; Identity takes
+  // identity whatever is given (a stationary sensor).
+  enum class Align { Auto, Refine, Off, Register, Identity } align = Align::Auto;
   // What a PCD VIEWPOINT means. Pose: the sensor's pose in a world frame both files share, the
   // points being in sensor coordinates (B-to-A follows from the two). Origin: the sensor's place
   // in the file's own coordinates (a cloud in a vehicle frame, the LiDAR 1.6 m up and 1.35 m

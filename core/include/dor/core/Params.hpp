@@ -102,7 +102,8 @@ nlohmann::json toJson(const PipelineParams& params);
 // Starts from `base` and overrides the keys present. Throws std::invalid_argument naming the key
 // for unknown keys, wrong types and values out of range.
 PipelineParams paramsFromJson(const nlohmann::json& json, const PipelineParams& base = {});
-PipelineParams loadParamsFile(const std::string& path);
+// The file's keys over `base` (a preset); throws std::runtime_error "<path>: <problem>".
+PipelineParams loadParamsFile(const std::string& path, const PipelineParams& base = {});
 
 // A flat description of every numeric parameter ("group.key"), for front ends that list them.
 struct ParamInfo {
