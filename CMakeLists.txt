@@ -41,6 +41,7 @@ if(DOR_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ui/CMakeLists.txt)
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+add_subdirectory(resources)
 
 if(DOR_BUILD_TESTS)
   enable_testing()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # DOR set-up: installs what is missing (Debian 12, as root), configures, builds, then
-#   scripts/dor.sh run   opens dor-gui on the built-in demo scene
+#   scripts/dor.sh run   opens dor-gui on the built-in demo scene (without a display: renders
+#                        its views headless and prints where the images are)
 #   scripts/dor.sh test  runs every test (GUI tests under Xvfb)
 #   scripts/dor.sh build only builds
 # BUILD_DIR (default: build) and JOBS (default: nproc) can be set in the environment.
@@ -15,7 +16,7 @@ packages=(
   cmake make g++ pkg-config
   libeigen3-dev libpcl-dev libvtk9-qt-dev qtbase5-dev
   nlohmann-json3-dev libnanoflann-dev libcli11-dev libgtest-dev libbenchmark-dev
-  xvfb xauth libgl1-mesa-dri
+  xvfb xauth libgl1-mesa-dri libqt5svg5
 )
 
 install_missing() {
@@ -55,7 +56,19 @@ case "$mode" in
     install_missing
     configure_and_build
     shift || true
-    with_display "$build/bin/dor-gui" "$@"
+    if [ -n "${DISPLAY:-}" ]; then
+      echo "== opening dor-gui (F1 lists the shortcuts)"
+      "$build/bin/dor-gui" "$@"
+    else
+      # A window on an invisible private display would look hung: draw the images instead.
+      out="$build/demo-out"
+      echo "== no display (DISPLAY is not set): dor-gui cannot open its window here."
+      echo "== rendering the views headless instead (dor-gui --headless) into $out"
+      "$build/bin/dor-gui" --headless --out "$out" "$@"
+      echo "== images: $out/grid.png (all four views), $out/a.png, b.png, clusters.png, removed.png"
+      echo "== results: $out/report.json, static_a.pcd, dynamic_a.pcd, labels_a.bin, labels_b.bin"
+      echo "== for the window, run this on a desktop, or with ssh -X, or under xvfb-run with a VNC viewer"
+    fi
     ;;
   test)
     install_missing

@@ -26,18 +26,36 @@ add_library(dor_ui STATIC
   src/Viewport.cpp
   src/ParamPanel.cpp
   src/ClusterPanel.cpp
+  src/ClusterDetails.cpp
+  src/InputPanel.cpp
   src/HelpOverlay.cpp
+  src/GroundTruth.cpp
+  src/PairLoader.cpp
+  src/HandDecisionModel.cpp
+  src/ParamsCommand.cpp
+  src/ViewController.cpp
+  src/ScreenFit.cpp
+  src/Dialogs.cpp
+  src/WindowActions.cpp
+  src/WindowActions.hpp
   src/MainWindow.cpp
   src/DemoScene.cpp
+  ${PROJECT_SOURCE_DIR}/resources/dor.qrc
   include/dor/ui/QtProgress.hpp
   include/dor/ui/LiveRunner.hpp
   include/dor/ui/Viewport.hpp
   include/dor/ui/ParamPanel.hpp
   include/dor/ui/ClusterPanel.hpp
+  include/dor/ui/ClusterDetails.hpp
+  include/dor/ui/InputPanel.hpp
   include/dor/ui/HelpOverlay.hpp
+  include/dor/ui/PairLoader.hpp
+  include/dor/ui/HandDecisionModel.hpp
+  include/dor/ui/ViewController.hpp
   include/dor/ui/MainWindow.hpp
 )
-set_target_properties(dor_ui PROPERTIES AUTOMOC ON)
+# AUTORCC compiles the icons of resources/dor.qrc in; MainWindow registers them.
+set_target_properties(dor_ui PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(dor_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(dor_ui PRIVATE ${DOR_WARNINGS})
 target_link_libraries(dor_ui

@@ -1,6 +1,8 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QApplication>
+#include <QStringList>
 #include <QSurfaceFormat>
+#include <QUndoStack>
 #include <cstdlib>
 #include <iostream>
 
@@ -24,6 +26,15 @@ int main(int argc, char** argv) {
   app.add_option("--out", headless.out, "output folder (--headless)");
   app.add_option("--size", headless.size, "image size WxH (--headless)")->capture_default_str();
   app.add_option("--camera", headless.camera, "home, top, side or front (--headless)")->capture_default_str();
+  std::string labelsA, labelsB;
+  app.add_option("--labels-a", labelsA,
+                 "ground truth of frame A (SemanticKITTI .label): colour by truth, live score");
+  app.add_option("--labels-b", labelsB, "ground truth of frame B (SemanticKITTI .label)");
+  std::vector<std::string> files;
+  app.add_option(
+      "files", files,
+      "files to open as if dropped on the window: two clouds, a sequence folder, a parameter or hand "
+      "decision file");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -36,6 +47,10 @@ int main(int argc, char** argv) {
   if (headlessMode) return runHeadless(headless);
   if (!headless.out.empty()) {
     std::cerr << "dor-gui: error: --out is for --headless\n";
+    return 2;
+  }
+  if (headless.hasInputs && !files.empty()) {
+    std::cerr << "dor-gui: error: give input options or files to open, not both\n";
     return 2;
   }
 
@@ -63,9 +78,15 @@ int main(int argc, char** argv) {
   dor::ui::MainWindow window;
   window.show();
   window.setParams(params);
-  if (headless.hasInputs)
-    window.openInputs(spec);
-  else
+  window.undoStack()->clear();  // the starting parameters are no step to undo
+  if (headless.hasInputs) {
+    window.openInputs(spec, QString::fromStdString(labelsA), QString::fromStdString(labelsB));
+  } else if (!files.empty()) {
+    QStringList paths;
+    for (const auto& f : files) paths << QString::fromStdString(f);
+    window.handleFiles(paths);
+  } else {
     window.openDemo();
+  }
   return application.exec();
 }

@@ -18,6 +18,8 @@ add_executable(dor_ui_tests
   ViewSceneTest.cpp
   LiveRunnerTest.cpp
   CommandLineTest.cpp
+  HandDecisionModelTest.cpp
+  ScreenFitTest.cpp
 )
 add_executable(dor_ui_gl_tests
   TestMain.cpp

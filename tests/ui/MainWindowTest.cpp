@@ -155,6 +155,7 @@ TEST_F(Window, FlippingAClusterChangesTheExportAndUndoRestoresIt) {
   ASSERT_GE(id, 0);
   window_->clusterPanel()->selectCluster(id);
   EXPECT_EQ(window_->selectedCluster(), id);
+  const int undoIndex = window_->undoStack()->index();
   // Ctrl+T flips the selected cluster.
   activate();
   ASSERT_EQ(QApplication::activeWindow(), window_);
@@ -179,7 +180,7 @@ TEST_F(Window, FlippingAClusterChangesTheExportAndUndoRestoresIt) {
   QTest::keyClick(window_, Qt::Key_Z, Qt::ControlModifier);
   ASSERT_TRUE(window_->exportOutputs(dir.filePath("undone")));
   EXPECT_EQ(staticPoints(dir.filePath("undone")), staticPoints(dir.filePath("before")));
-  EXPECT_FALSE(window_->undoStack()->canUndo());
+  EXPECT_EQ(window_->undoStack()->index(), undoIndex);
 
   // A hand decision survives a re-run that keeps the clusters.
   window_->flipCluster(id);

@@ -33,7 +33,17 @@ TEST(RecentFiles, NewestFirstWithoutDuplicatesAndCapped) {
   recent.add({dir.path()});
   EXPECT_EQ(recent.entries().size(), 3u);
   EXPECT_EQ(recent.entries()[0], QStringList{dir.path()});
-  EXPECT_EQ(RecentFiles::describe({a, b}), "a.bin + b.bin");
+}
+
+TEST(RecentFiles, DescriptionsShowTheEndOfThePath) {
+  QTemporaryDir dir;
+  ASSERT_TRUE(QDir(dir.path()).mkpath("kitti/sequences/00/velodyne"));
+  const QString seq = dir.filePath("kitti/sequences/00");
+  // A sequence folder: "00/" alone says nothing; its parents tell datasets apart.
+  EXPECT_EQ(RecentFiles::describe({seq}), ".../kitti/sequences/00/");
+  const QString a = touch(dir, "kitti/sequences/00/velodyne/000000.bin");
+  const QString b = touch(dir, "kitti/sequences/00/velodyne/000001.bin");
+  EXPECT_EQ(RecentFiles::describe({a, b}), ".../00/velodyne/{000000.bin, 000001.bin}");
 }
 
 TEST(RecentFiles, PrunesEntriesWhoseFilesAreGone) {

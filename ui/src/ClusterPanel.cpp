@@ -10,10 +10,13 @@
 #include <QLabel>
 #include <QPushButton>
 #include <QSortFilterProxyModel>
+#include <QSplitter>
 #include <QTableView>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <nlohmann/json.hpp>
+
+#include "dor/ui/ClusterDetails.hpp"
 
 namespace dor::ui {
 
@@ -26,7 +29,8 @@ class ClusterModel : public QAbstractTableModel {
   static constexpr int kDynamicRole = Qt::UserRole + 2;
 
   void set(const nlohmann::json& clusters, const std::set<int>& overridden) {
-    std::vector<std::string> keys = {"id", "frame", "size", "range", "displaced_share", "decision", "reason"};
+    // The why first: the reason right after the id, then the decision.
+    std::vector<std::string> keys = {"id", "reason", "decision", "frame", "size", "range", "displaced_share"};
     for (const auto& c : clusters)
       for (const auto& [k, v] : c.items())
         if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
@@ -201,14 +205,27 @@ ClusterPanel::ClusterPanel(QWidget* parent)
   pointInfo_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   pointInfo_->setObjectName("pointInfo");
 
+  details_ = new ClusterDetails(this);
+  summary_->setWordWrap(true);
+
   auto* bar = new QHBoxLayout;
   bar->addWidget(summary_, 1);
   bar->addWidget(removedOnly_);
   bar->addWidget(flip_);
+  // The list above, the selected cluster's evidence below: both stay in view.
+  auto* splitter = new QSplitter(Qt::Vertical, this);
+  splitter->setObjectName("clusterSplitter");
+  splitter->addWidget(table_);
+  splitter->addWidget(details_);
+  splitter->setChildrenCollapsible(false);
+  splitter->setStretchFactor(0, 3);
+  splitter->setStretchFactor(1, 2);
+  table_->setMinimumHeight(90);
+  details_->setMinimumHeight(120);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   layout->addLayout(bar);
-  layout->addWidget(table_, 1);
+  layout->addWidget(splitter, 1);
   layout->addWidget(pointInfo_);
 
   connect(removedOnly_, &QCheckBox::toggled, this, [this](bool on) {
@@ -249,6 +266,9 @@ void ClusterPanel::setClusters(const nlohmann::json& clusters, const std::set<in
   if (columns != columns_) {
     columns_ = columns;
     table_->resizeColumnsToContents();
+    // The reason is long: a readable start in the list, in full in the details and the tooltip.
+    const int reason = model_->column("reason");
+    if (reason >= 0) table_->setColumnWidth(reason, std::min(table_->columnWidth(reason), 240));
   }
   selected_ = -1;
   selectCluster(selected, false);
@@ -291,7 +311,17 @@ int ClusterPanel::rowCount() const {
   return model_->rowCount();
 }
 void ClusterPanel::setPointInfo(const QString& text) {
-  pointInfo_->setText(text);
+  pointInfo_->setText(text.isEmpty() ? QString("Click a point in a view to inspect it.") : text);
+}
+
+QString ClusterPanel::pointInfo() const {
+  return pointInfo_->text();
+}
+
+int ClusterPanel::columnOf(const QString& header) const {
+  for (int c = 0; c < model_->columnCount(); ++c)
+    if (model_->headerData(c, Qt::Horizontal, Qt::DisplayRole).toString() == header) return c;
+  return -1;
 }
 
 }  // namespace dor::ui

@@ -31,6 +31,10 @@ const char* colourModeName(ColourMode mode) {
       return "label";
     case ColourMode::Cluster:
       return "cluster";
+    case ColourMode::Truth:
+      return "ground truth";
+    case ColourMode::Outcome:
+      return "errors against the truth";
   }
   return "?";
 }
@@ -84,6 +88,15 @@ Rgb labelColour(std::uint8_t label) {
       return colours::kRemoved;
   }
   return {255, 255, 255};
+}
+
+Rgb truthColour(bool moving) {
+  return moving ? colours::kMissed : labelColour(0);
+}
+
+Rgb outcomeColour(bool moving, bool removed) {
+  if (moving) return removed ? colours::kRemoved : colours::kMissed;
+  return removed ? colours::kWronglyRemoved : Rgb{105, 110, 120};
 }
 
 ValueRange percentileRange(std::vector<float> values, double lo, double hi) {

@@ -25,8 +25,8 @@ Rgb Image::at(int x, int y) const {
   return {rgb[k], rgb[k + 1], rgb[k + 2]};
 }
 
-int fontSizeFor(int height) {
-  return std::clamp(height / 36, 12, 30);
+int fontSizeFor(int width, int height) {
+  return std::clamp(std::min(height / 36, width / 48), 11, 30);
 }
 
 namespace {
@@ -96,7 +96,8 @@ Image renderView(ViewKind kind, const SceneData& data, const ViewStyle& style, c
   window->AddRenderer(renderer);
   ViewScene scene(renderer, kind);
   ViewStyle s = style;
-  s.fontSize = fontSizeFor(height);
+  s.fontSize = fontSizeFor(width, height);
+  s.widthPx = width;
   scene.update(data, s);
   place(renderer, camera);
   window->Render();
@@ -121,7 +122,8 @@ Image renderGrid(const SceneData& data, const std::array<ViewStyle, kViewCount>&
     const auto index = static_cast<std::size_t>(i);
     auto scene = std::make_unique<ViewScene>(renderer, kGridOrder[index]);
     ViewStyle s = styles[index];
-    s.fontSize = fontSizeFor(height / 2);
+    s.fontSize = fontSizeFor(width / 2, height / 2);
+    s.widthPx = width / 2;
     scene->update(data, s);
     place(renderer, cameras[index]);
     renderers.push_back(renderer);

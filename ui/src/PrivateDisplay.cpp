@@ -61,6 +61,13 @@ bool offscreenRenderingAvailable(std::string* why) {
 std::unique_ptr<PrivateDisplay> PrivateDisplay::startIfNeeded() {
   const char* current = std::getenv("DISPLAY");
   if (current && *current) return nullptr;
+  return start(1920, 1080);
+}
+
+std::unique_ptr<PrivateDisplay> PrivateDisplay::start(int width, int height) {
+  const char* current = std::getenv("DISPLAY");
+  const std::string previous = current ? current : "";
+  const std::string screen = std::to_string(width) + "x" + std::to_string(height) + "x24";
   const std::string xvfb = findOnPath("Xvfb");
   if (xvfb.empty())
     throw std::runtime_error(
@@ -87,7 +94,7 @@ std::unique_ptr<PrivateDisplay> PrivateDisplay::startIfNeeded() {
     const std::string fd = std::to_string(fds[1]);
     // -noreset: otherwise the server resets whenever its last client disconnects, and a render
     // window opened just then finds no server.
-    ::execl(xvfb.c_str(), "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1920x1080x24", "-nolisten",
+    ::execl(xvfb.c_str(), "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", screen.c_str(), "-nolisten",
             "tcp", "-noreset", static_cast<char*>(nullptr));
     ::_exit(127);
   }
@@ -116,13 +123,16 @@ std::unique_ptr<PrivateDisplay> PrivateDisplay::startIfNeeded() {
     throw std::runtime_error("Xvfb (" + xvfb +
                              ") did not start; run under xvfb-run -a -s \"-screen 0 1920x1080x24\"");
   }
-  std::unique_ptr<PrivateDisplay> display(new PrivateDisplay(pid, ":" + number));
+  std::unique_ptr<PrivateDisplay> display(new PrivateDisplay(pid, ":" + number, previous));
   ::setenv("DISPLAY", display->display_.c_str(), 1);
   return display;
 }
 
 PrivateDisplay::~PrivateDisplay() {
-  ::unsetenv("DISPLAY");
+  if (previous_.empty())
+    ::unsetenv("DISPLAY");
+  else
+    ::setenv("DISPLAY", previous_.c_str(), 1);
   ::kill(pid_, SIGTERM);
   int status = 0;
   for (int i = 0; i < 50; ++i) {

@@ -61,9 +61,19 @@ void RecentFiles::save(QSettings& settings, const char* key) const {
 }
 
 QString RecentFiles::describe(const Entry& entry) {
+  // The last folders of the path tell "00/" of one dataset from another's; the menu's tooltip
+  // has the whole path.
+  auto tail = [](const QString& path, int parts) {
+    const QStringList all = QFileInfo(path).absoluteFilePath().split('/', Qt::SkipEmptyParts);
+    const QStringList kept = all.mid(std::max(0, static_cast<int>(all.size()) - parts));
+    return (kept.size() < all.size() ? QString(".../") : QString("/")) + kept.join('/');
+  };
+  if (entry.size() == 1 && QFileInfo(entry.front()).isDir()) return tail(entry.front(), 3) + "/";
+  if (entry.size() == 2 && QFileInfo(entry[0]).absolutePath() == QFileInfo(entry[1]).absolutePath())
+    return tail(QFileInfo(entry[0]).absolutePath(), 2) + "/{" + QFileInfo(entry[0]).fileName() + ", " +
+           QFileInfo(entry[1]).fileName() + "}";
   QStringList names;
-  for (const auto& p : entry) names << QFileInfo(p).fileName();
-  if (entry.size() == 1 && QFileInfo(entry.front()).isDir()) return QFileInfo(entry.front()).fileName() + "/";
+  for (const auto& p : entry) names << tail(p, 2);
   return names.join(" + ");
 }
 

@@ -25,8 +25,11 @@
 #include <cmath>
 #include <cstring>
 #include <sstream>
+#include <unordered_map>
 
+#include "dor/core/Evaluation.hpp"
 #include "dor/core/Pipeline.hpp"
+#include "dor/ui/GroundTruth.hpp"
 
 namespace dor::ui {
 
@@ -399,6 +402,8 @@ std::size_t ViewScene::contentFingerprint(const SceneData& data, const ViewStyle
   h.value(style.legend);
   h.value(style.title);
   h.value(style.highlightCluster);
+  h.value(style.marker);
+  h.value(style.widthPx);
   const dor::PipelineResult* r = data.result;
   if (r && style.highlightCluster >= 0)
     for (const auto& c : r->clusters)
@@ -413,16 +418,20 @@ std::size_t ViewScene::contentFingerprint(const SceneData& data, const ViewStyle
     if (style.mode == ColourMode::Intensity)
       h.value(std::make_pair(style.intensityRange.lo, style.intensityRange.hi));
     if (style.mode == ColourMode::Intensity) h.value(style.intensityRange.automatic);
+    if (style.mode == ColourMode::Truth || style.mode == ColourMode::Outcome) h.value(data.truth);
   }
   if (!r) return h.h;
   const bool isB = kind_ == ViewKind::B;
   if (isB) h.value(r->b_in_a.get());
   if (viewHasColourModes(kind_)) {
     const dor::FrameLabels& f = isB ? r->b : r->a;
-    if (style.mode == ColourMode::Label) h.vector(f.labels);
+    if (style.mode == ColourMode::Label || style.mode == ColourMode::Outcome) h.vector(f.labels);
     if (style.mode == ColourMode::Cluster) h.vector(f.cluster);
+    if (style.mode == ColourMode::Cluster)
+      for (const auto& c : r->clusters) h.value(c.match);
   } else {
     h.value(r->b_in_a.get());
+    for (const auto& c : r->clusters) h.value(c.match);
     h.vector(r->a.cluster);
     h.vector(r->b.cluster);
     if (kind_ == ViewKind::Removed) {
@@ -450,7 +459,22 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
     for (const auto& c : result->clusters)
       if (c.id == style.highlightCluster) selected = &c;
 
-  auto colourOf = [&](const dor::Point& p, const dor::FrameLabels* labels, std::size_t i) -> Rgb {
+  // One object, one colour: a cluster of B tracked to one of A takes that one's colour.
+  std::unordered_map<int, int> colourKey;
+  if (result)
+    for (const auto& c : result->clusters) colourKey[c.id] = c.frame == 1 && c.match >= 0 ? c.match : c.id;
+  auto clusterRgb = [&](int id) {
+    const auto it = colourKey.find(id);
+    return clusterColour(it == colourKey.end() ? id : it->second);
+  };
+  const GroundTruth* truth = data.truth;
+  auto truthOf = [&](int frame) -> const std::vector<std::uint32_t>* {
+    if (!truth || !pair) return nullptr;
+    const auto& t = truth->of(frame);
+    return t.size() == (frame == 0 ? pair->a.size() : pair->b.size()) && !t.empty() ? &t : nullptr;
+  };
+  auto colourOf = [&](const dor::Point& p, const dor::FrameLabels* labels, std::size_t i,
+                      const std::vector<std::uint32_t>* frameTruth) -> Rgb {
     switch (style.mode) {
       case ColourMode::Height:
         return heightColour(unit(p.z, style.heightRange));
@@ -459,7 +483,13 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
       case ColourMode::Label:
         return labels ? labelColour(labels->labels[i]) : labelColour(0);
       case ColourMode::Cluster:
-        return labels ? clusterColour(labels->cluster[i]) : colours::kDimmed;
+        return labels ? clusterRgb(labels->cluster[i]) : colours::kDimmed;
+      case ColourMode::Truth:
+        return frameTruth ? truthColour(dor::isMovingClass((*frameTruth)[i])) : colours::kDimmed;
+      case ColourMode::Outcome:
+        if (!frameTruth || !labels) return colours::kDimmed;
+        return outcomeColour(dor::isMovingClass((*frameTruth)[i]),
+                             labels->labels[i] == static_cast<std::uint8_t>(dor::PointLabel::Dynamic));
     }
     return kWhite;
   };
@@ -486,10 +516,11 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
     const int frame = kind_ == ViewKind::A ? 0 : 1;
     const auto cloud = cloudOf(frame);
     const dor::FrameLabels* labels = result ? (frame == 0 ? &result->a : &result->b) : nullptr;
+    const auto* frameTruth = truthOf(frame);
     buffer.reserve(cloud->size());
     for (std::size_t i = 0; i < cloud->size(); ++i) {
       const auto& p = (*cloud)[i];
-      if (finite(p)) buffer.add(p, colourOf(p, labels, i), {frame, static_cast<int>(i)});
+      if (finite(p)) buffer.add(p, colourOf(p, labels, i, frameTruth), {frame, static_cast<int>(i)});
     }
     addHighlight(frame, *cloud);
     title += " - " + thousands(buffer.size()) + " points";
@@ -505,6 +536,22 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
       for (const auto& c : result->clusters) n += c.frame == frame;
       swatches = {{clusterColour(0), "clusters, one colour each: " + std::to_string(n)},
                   {colours::kDimmed, "not in a cluster"}};
+    } else if ((style.mode == ColourMode::Truth || style.mode == ColourMode::Outcome) && !frameTruth) {
+      swatches = {{colours::kDimmed, "no ground truth for this frame"}};
+    } else if (style.mode == ColourMode::Truth) {
+      std::size_t moving = 0;
+      for (auto label : *frameTruth) moving += dor::isMovingClass(label);
+      swatches = {{truthColour(false), "static (truth): " + thousands(frameTruth->size() - moving)},
+                  {truthColour(true), "moving (truth): " + thousands(moving)}};
+    } else if (style.mode == ColourMode::Outcome && labels) {
+      std::array<std::size_t, 4> n{};  // [moving][removed]
+      for (std::size_t i = 0; i < frameTruth->size(); ++i)
+        ++n[2 * dor::isMovingClass((*frameTruth)[i]) +
+            (labels->labels[i] == static_cast<std::uint8_t>(dor::PointLabel::Dynamic))];
+      swatches = {{outcomeColour(false, false), "static, kept: " + thousands(n[0])},
+                  {outcomeColour(false, true), "static, removed (wrong): " + thousands(n[1])},
+                  {outcomeColour(true, false), "moving, kept (missed): " + thousands(n[2])},
+                  {outcomeColour(true, true), "moving, removed: " + thousands(n[3])}};
     }
   } else if (pair && result && kind_ == ViewKind::Clusters) {
     const auto a = cloudOf(0), b = cloudOf(1);
@@ -513,19 +560,19 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
       const auto& p = (*a)[i];
       if (!finite(p)) continue;
       const int id = result->a.cluster[i];
-      buffer.add(p, id < 0 ? colours::kDimmed : clusterColour(id), {0, static_cast<int>(i)});
+      buffer.add(p, id < 0 ? colours::kDimmed : clusterRgb(id), {0, static_cast<int>(i)});
     }
     for (std::size_t i = 0; i < b->size(); ++i) {
       const auto& p = (*b)[i];
       const int id = result->b.cluster[i];
-      if (id >= 0 && finite(p)) buffer.add(p, clusterColour(id), {1, static_cast<int>(i)});
+      if (id >= 0 && finite(p)) buffer.add(p, clusterRgb(id), {1, static_cast<int>(i)});
     }
     addHighlight(0, *a);
     addHighlight(1, *b);
     int na = 0, nb = 0;
     for (const auto& c : result->clusters) (c.frame == 0 ? na : nb)++;
     title += " - " + std::to_string(na) + " + " + std::to_string(nb) + " clusters";
-    swatches = {{clusterColour(0), "a cluster of A or B, one colour each"},
+    swatches = {{clusterColour(0), "a cluster, one colour each (B tracked: its A match's)"},
                 {colours::kDimmed, "ground and noise of A (dimmed)"}};
   } else if (pair && result && kind_ == ViewKind::Removed) {
     const auto a = cloudOf(0);
@@ -571,6 +618,20 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
     marker.line(o + Eigen::Vector3f(-1, 0, 0), o + Eigen::Vector3f(2.5f, 0, 0), kWhite);
     marker.line(o + Eigen::Vector3f(2.5f, 0, 0), o + Eigen::Vector3f(1.5f, 0.7f, 0), kWhite);
     marker.line(o + Eigen::Vector3f(2.5f, 0, 0), o + Eigen::Vector3f(1.5f, -0.7f, 0), kWhite);
+    // The picked point: a cross through it, in every view (they share A's frame).
+    const PointRef& m = style.marker;
+    if (m.index >= 0 &&
+        (m.frame == 0 ? pair->a.size() : pair->b.size()) > static_cast<std::size_t>(m.index)) {
+      const auto cloud = cloudOf(m.frame);
+      const auto& p = (*cloud)[static_cast<std::size_t>(m.index)];
+      if (finite(p)) {
+        const Eigen::Vector3f c(p.x, p.y, p.z);
+        for (int axis = 0; axis < 3; ++axis) {
+          const Eigen::Vector3f d = Eigen::Vector3f::Unit(axis) * 0.8f;
+          marker.line(c - d, c + d, colours::kMarker);
+        }
+      }
+    }
   }
 
   fill(m.points.poly, buffer);
@@ -588,6 +649,11 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
   m.highlight.actor->SetVisibility(!overlay.refs.empty());
   m.highlightBox.actor->SetVisibility(selected != nullptr);
 
+  // A title wider than its view breaks before its counts (characters are about 0.6 em wide).
+  const auto dash = title.find(" - ");
+  if (style.widthPx > 0 && dash != std::string::npos &&
+      0.6 * (fontSize + 2) * static_cast<double>(title.size()) > 0.95 * style.widthPx)
+    title.replace(dash, 3, "\n");
   m.title->SetInput(title.c_str());
   m.title->GetTextProperty()->SetFontSize(fontSize + 2);
   m.title->SetVisibility(style.title);

@@ -13,10 +13,12 @@ class QTableView;
 
 namespace dor::ui {
 
+class ClusterDetails;
 class ClusterModel;
 
-// The clusters of both frames in a sortable table. Its columns come from the clusters of
-// report.json (dor::makeReport), so per-cluster fields the core gains appear as new columns.
+// The clusters of both frames in a sortable table, the selected one's evidence below it. The
+// columns come from the clusters of report.json (dor::makeReport), the reason first after the
+// id, so per-cluster fields the core gains appear as new columns.
 class ClusterPanel : public QWidget {
   Q_OBJECT
  public:
@@ -31,7 +33,13 @@ class ClusterPanel : public QWidget {
   int selectedCluster() const;
   int rowCount() const;
   QTableView* table() const { return table_; }
+  // The selected cluster's evidence, under the list.
+  ClusterDetails* details() const { return details_; }
+  // Empty: the hint to click a point.
   void setPointInfo(const QString& text);
+  QString pointInfo() const;
+  // The column under this header, -1 when there is none.
+  int columnOf(const QString& header) const;
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
@@ -48,6 +56,7 @@ class ClusterPanel : public QWidget {
   QPushButton* flip_;
   QLabel* summary_;
   QLabel* pointInfo_;
+  ClusterDetails* details_;
   QStringList columns_;
   int selected_ = -1;
   bool silent_ = false;

@@ -5,28 +5,22 @@
 #include <QSize>
 #include <QString>
 #include <QStringList>
-#include <array>
 #include <functional>
-#include <map>
 #include <memory>
-#include <optional>
+#include <string>
 #include <vector>
 
 #include "dor/core/Inputs.hpp"
-#include "dor/core/Kitti.hpp"
 #include "dor/core/Params.hpp"
 #include "dor/ui/Camera.hpp"
 #include "dor/ui/ColourMaps.hpp"
+#include "dor/ui/GroundTruth.hpp"
 #include "dor/ui/RecentFiles.hpp"
 #include "dor/ui/ViewScene.hpp"
 
 class QAction;
-class QActionGroup;
-class QCheckBox;
-class QComboBox;
-class QDoubleSpinBox;
+class QDockWidget;
 class QLabel;
-class QMenu;
 class QMessageBox;
 class QProgressBar;
 class QSpinBox;
@@ -40,74 +34,110 @@ struct PipelineResult;
 namespace dor::ui {
 
 class ClusterPanel;
+class HandDecisionModel;
 class HelpOverlay;
+class InputPanel;
 class LiveRunner;
+class PairLoader;
 class ParamPanel;
+class ViewController;
 class Viewport;
+struct LoadedPair;
 struct RunOutput;
+struct WindowActions;
 
-// The inspection window: four linked views, the parameter panel with live re-runs, the
-// cluster list with hand overrides, files, exports. Everything a test needs is reachable
-// through public methods and signals; errors go through errorOccurred (and a non-modal box).
+// The inspection window. It wires the parts that do the work: the pair loader (inputs, sequence
+// stepping), the live runner (pipeline re-runs), the hand decision model (overrides and their
+// undo), the view controller (the four views), the panels (parameters, clusters and their
+// evidence, input and warnings) and the actions (WindowActions).
+//
+// Everything a test needs is reachable through public methods and signals; errors go through
+// errorOccurred (and a non-modal box). This API is kept stable for the tests in tests/ui.
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  // Inputs. Loading runs in the background; pairLoaded or errorOccurred follows.
+  // Inputs. Loading runs in the background; pairLoaded or errorOccurred follows. openInputs
+  // takes the same description as `dor run` and `--headless` (every option honoured);
+  // `labelsA`/`labelsB` are ground truth files (SemanticKITTI .label).
   void openDemo();
   void openPair(const QString& a, const QString& b);
   void openSequence(const QString& dir, int indexA = 0);
-  void openInputs(const dor::InputSpec& spec);
-  void setPair(std::shared_ptr<const dor::FramePair> pair, const QString& description);
+  void openInputs(const dor::InputSpec& spec, const QString& labelsA = {}, const QString& labelsB = {});
+  // Shows a pair made elsewhere (tests, bench); `truth` may be null.
+  void setPair(std::shared_ptr<const dor::FramePair> pair, const QString& description,
+               std::shared_ptr<const GroundTruth> truth = nullptr);
   void nextPair();
   void previousPair();
-  void setSequenceGap(int gap);
+  // Returns false (and changes nothing) for a gap the open sequence does not allow.
+  bool setSequenceGap(int gap);
   // The one handler of dropped (and dialog-chosen) files: two clouds open as a pair, a folder
-  // as a sequence, a .json as parameters.
+  // as a sequence, a .json as parameters (or hand decisions, by its content).
   void handleFiles(const QStringList& paths);
+  // Loads the shown input again with another B-to-A alignment.
+  void setAlign(dor::InputSpec::Align align);
+  const dor::InputSpec& inputSpec() const;
 
-  // Parameters
+  // Parameters. Changes (sliders, presets, resets) are undoable, on the same stack as the hand
+  // decisions.
   void setParams(const dor::PipelineParams& params);
   const dor::PipelineParams& params() const;
-  bool loadPreset(const QString& path);
+  bool loadPreset(const QString& path);  // a parameter file
   bool savePreset(const QString& path);
+  // A named preset of dor::listPresets() (the Presets menu, dor-gui --preset).
+  bool applyPreset(const QString& name);
 
-  // The result as shown: the last run with the hand overrides applied.
-  std::shared_ptr<const dor::PipelineResult> result() const { return shown_; }
+  // The result as shown: the last run with the hand decisions applied.
+  std::shared_ptr<const dor::PipelineResult> result() const;
   std::shared_ptr<const dor::FramePair> pair() const { return pair_; }
+  std::shared_ptr<const GroundTruth> truth() const { return truth_; }
   const std::vector<std::string>& lastRecomputed() const { return recomputed_; }
   bool busy() const;
   QStringList warnings() const;  // of the shown result: its input and its pipeline run
   void selectCluster(int id);
-  int selectedCluster() const { return highlight_; }
+  int selectedCluster() const;
   void flipCluster(int id);  // undoable
 
-  // Exports. Return false after reporting the error.
+  // Hand decisions: kept per pair while the window is open; saved as JSON that
+  // `dor run --overrides FILE` reads. Return false after reporting the error.
+  HandDecisionModel* handDecisions() const { return decisions_; }
+  bool saveHandDecisions(const QString& path);
+  bool loadHandDecisions(const QString& path);
+
+  // Exports (what dor run writes, plus overrides.json). The folder is created when missing.
   bool exportOutputs(const QString& dir);
-  // `view` in 0..3 (ViewKind) or -1 for the grid.
+  // `view` in 0..3 (ViewKind) or -1 for the grid. Point size and text scale with the size.
   bool saveScreenshot(const QString& path, int view, QSize size);
 
   // Views
   void setColourMode(ColourMode mode);
-  ColourMode colourMode() const { return style_.mode; }
+  ColourMode colourMode() const;
   void setPointSize(double size);
-  double pointSize() const { return style_.pointSize; }
+  double pointSize() const;
   bool camerasLinked() const;
   void applyCameraPreset(CameraPreset preset);
   void setCamerasLinked(bool linked);
   CameraState cameraState(ViewKind view) const;
   void setColourRange(ColourMode mode, const ValueRange& range);  // automatic = true: auto
+  // A picked point: its info in the cluster panel, its marker in the views, its cluster selected.
   void showPointInfo(const PointRef& point);
   QString pointInfo() const { return pointInfo_; }
+  // The live score against the ground truth (status bar), empty without truth.
+  QString scoreText() const;
 
   ParamPanel* paramPanel() const { return params_; }
   ClusterPanel* clusterPanel() const { return clusters_; }
+  InputPanel* inputPanel() const { return input_; }
   LiveRunner* runner() const { return runner_; }
-  Viewport* viewport(ViewKind kind) const { return views_[static_cast<std::size_t>(kind)]; }
+  PairLoader* loader() const { return loader_; }
+  ViewController* views() const { return views_; }
+  Viewport* viewport(ViewKind kind) const;
   QUndoStack* undoStack() const { return undo_; }
   HelpOverlay* helpOverlay() const { return help_; }
+  QSpinBox* gapBox() const { return gapSpin_; }
+  QDockWidget* dock(const QString& objectName) const;
   RecentFiles& recentFiles() { return recent_; }
   QString stageTimesText() const;
   // Error messages also open a non-modal message box unless turned off (tests).
@@ -115,8 +145,8 @@ class MainWindow : public QMainWindow {
   // Rebuilds and renders the views now (tests, bench).
   void refreshViews();
   // Scene rebuild and render times of the last view update (ms).
-  double lastSceneMs() const { return lastSceneMs_; }
-  double lastRenderMs() const { return lastRenderMs_; }
+  double lastSceneMs() const;
+  double lastRenderMs() const;
 
  signals:
   void filesDropped(const QStringList& paths);
@@ -130,100 +160,71 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
-  struct ClusterKey {
-    int frame;
-    std::size_t size;
-    std::size_t hash;
-    bool operator<(const ClusterKey& o) const;
-  };
-  void buildActions();
+  friend struct WindowActions;
   void buildDocks();
-  // Loads on a pool thread; `load` may fill in the sequence it opened.
-  void loadAsync(const QString& description, const RecentFiles::Entry& entry,
-                 std::function<std::shared_ptr<dor::FramePair>(std::optional<dor::KittiSequence>&)> load,
-                 bool keepCamera, std::size_t sequenceIndex = 0);
-  void openSequenceAt(const QString& dir, std::size_t indexA, bool keepCamera);
+  void buildStatusBar();
+  void arrangeForScreen();
+  void onLoaded(const LoadedPair& loaded);
   void onRunFinished(const RunOutput& output);
-  void rebuildShown();
+  void onShownChanged();
   void updateWarnings();
   void refreshClusterTable();
-  void updateViews();
-  void renderViews(const std::vector<int>& which);
-  void scheduleRender(const std::vector<int>& which);
+  void updateDetails();
+  void updateScore();
   void updateStageTimes();
-  void updateSequenceLabel();
+  void updateSequenceControls();
   void updateRangeControls();
   void showError(const QString& message);
   void note(const QString& message);
-  void paramChanged();
-  void setOverride(const ClusterKey& key, std::optional<bool> dynamic);
-  std::optional<ClusterKey> keyOf(int clusterId) const;
-  int idOf(const ClusterKey& key) const;
+  void paramChanged(const QString& key);
+  // Shows `params` in the panel and runs them (the undo commands' way in).
+  void applyParams(const dor::PipelineParams& params);
+  void pushParams(const QString& text, const QString& key, const dor::PipelineParams& after);
+  void clearPointInfo();
   void rebuildRecentMenu();
+  void rebuildPresetMenu();
   void saveSettings();
   void restoreSettings();
-  void openPairDialog();
-  void openSequenceDialog();
-  void loadPresetDialog();
-  void savePresetDialog();
-  void exportDialog();
-  void screenshotDialog();
-  ViewStyle styleFor(ViewKind kind) const;
-  SceneData sceneData() const;
-  Vec3 sensorOrigin() const;
+  // Asks before a close that would lose hand decisions; true when the window may close.
+  bool confirmClose();
 
-  std::array<Viewport*, kViewCount> views_{};
-  std::unique_ptr<CameraLink> link_;
+  ViewController* views_ = nullptr;
   ParamPanel* params_ = nullptr;
   ClusterPanel* clusters_ = nullptr;
+  InputPanel* input_ = nullptr;
   LiveRunner* runner_ = nullptr;
+  PairLoader* loader_ = nullptr;
+  HandDecisionModel* decisions_ = nullptr;
   HelpOverlay* help_ = nullptr;
   QUndoStack* undo_ = nullptr;
+  std::unique_ptr<WindowActions> actions_;
   QProgressBar* busyBar_ = nullptr;
   QLabel* stageLabel_ = nullptr;
   QLabel* warningLabel_ = nullptr;
-  QStringList shownWarnings_;
   QLabel* timesLabel_ = nullptr;
+  QLabel* scoreLabel_ = nullptr;
   QLabel* sequenceLabel_ = nullptr;
   QSpinBox* gapSpin_ = nullptr;
-  QComboBox* colourCombo_ = nullptr;
-  QDoubleSpinBox* pointSizeSpin_ = nullptr;
-  QDoubleSpinBox* rangeLo_ = nullptr;
-  QDoubleSpinBox* rangeHi_ = nullptr;
-  QCheckBox* rangeAuto_ = nullptr;
-  QAction* linkAction_ = nullptr;
-  QAction* nextAction_ = nullptr;
-  QAction* previousAction_ = nullptr;
-  QMenu* recentMenu_ = nullptr;
   QPointer<QMessageBox> errorBox_;
 
   std::shared_ptr<const dor::FramePair> pair_;
-  std::shared_ptr<const dor::PipelineResult> base_;   // as the pipeline returned it
-  std::shared_ptr<const dor::PipelineResult> shown_;  // with the overrides
+  std::shared_ptr<const GroundTruth> truth_;
   std::vector<std::string> recomputed_;
   std::vector<dor::StageStats> stages_;
-  std::map<ClusterKey, bool> overrides_;
-  std::optional<dor::KittiSequence> sequence_;
-  std::size_t sequenceIndex_ = 0;
-  int gap_ = 1;
-  QString description_;
-  std::uint64_t loadSerial_ = 0;
-  bool loading_ = false;
-  bool cameraPlaced_ = false;
-  ViewStyle style_;
-  AutoRanges autoRanges_;
-  std::optional<ValueRange> heightOverride_, intensityOverride_;
-  int highlight_ = -1;
-  std::optional<ClusterKey> highlightKey_;
+  QStringList shownWarnings_;
+  dor::PipelineParams appliedParams_;  // what the undo stack last recorded
+  // The selected cluster, kept by its points so that it stays selected through re-runs.
+  std::vector<int> selectedPoints_;
+  int selectedFrame_ = 0;
   RecentFiles recent_;
-  QString lastFolder_;
+  QString dataFolder_, outputFolder_;
   QString pointInfo_;
-  std::vector<int> renderQueue_;
-  bool renderScheduled_ = false, tableScheduled_ = false;
+  bool tableScheduled_ = false;
   bool errorDialogs_ = true;
-  double lastSceneMs_ = 0, lastRenderMs_ = 0;
+  bool applyingParams_ = false;
 };
 
 }  // namespace dor::ui

@@ -24,8 +24,8 @@ struct Image {
 constexpr std::array<ViewKind, kViewCount> kGridOrder = {ViewKind::A, ViewKind::B, ViewKind::Clusters,
                                                          ViewKind::Removed};
 
-// Legend and title size for a view `height` pixels tall.
-int fontSizeFor(int height);
+// Legend and title size (px) for a view of that many pixels: narrow views get smaller text.
+int fontSizeFor(int width, int height);
 
 Image renderView(ViewKind kind, const SceneData& data, const ViewStyle& style, const CameraState& camera,
                  int width, int height);

@@ -10,13 +10,17 @@
 class QAbstractButton;
 class QCheckBox;
 class QDoubleSpinBox;
+class QGroupBox;
+class QLabel;
+class QLineEdit;
 class QSlider;
 
 namespace dor::ui {
 
 // A slider and a spin box (a check box for switches) per pipeline parameter, in one group per
 // stage. Built from dor::paramInfos() through the UI table, so parameters the core gains show
-// up without changes here.
+// up without changes here. A filter box narrows the list; values that differ from the defaults
+// are marked; a parameter without effect is greyed out and says why.
 class ParamPanel : public QWidget {
   Q_OBJECT
  public:
@@ -36,21 +40,35 @@ class ParamPanel : public QWidget {
   // Marks the parameters a validation message names.
   void showProblems(const std::vector<std::string>& problems);
 
+  // Shows only the parameters whose key, label or help contains `text` (case-insensitive).
+  void setFilter(const QString& text);
+  QLineEdit* filterBox() const { return filter_; }
+  bool isShown(const QString& key) const;
+  // Whether the value differs from the default (the label is marked).
+  bool differsFromDefault(const QString& key) const;
+  QLabel* label(const QString& key) const;
+
  signals:
   void paramChanged(const QString& key, double value);
 
  private:
   struct Row {
     ParamUi ui;
+    QLabel* label = nullptr;
+    QWidget* field = nullptr;
+    QGroupBox* group = nullptr;
     QSlider* slider = nullptr;
     QDoubleSpinBox* spin = nullptr;
     QCheckBox* check = nullptr;
   };
   void show(Row& row, double value);
   void changed(Row& row, double value);
-  void greyOutUnused();
+  // Greys out what has no effect and marks what differs from the defaults.
+  void updateMarks();
 
   std::map<QString, Row> rows_;
+  std::vector<QGroupBox*> groups_;
+  QLineEdit* filter_ = nullptr;
   dor::PipelineParams params_;
 };
 

@@ -14,16 +14,19 @@ class PrivateDisplay {
   // connections and sets DISPLAY. Throws std::runtime_error naming the fix when Xvfb is not
   // installed or does not start.
   static std::unique_ptr<PrivateDisplay> startIfNeeded();
-  ~PrivateDisplay();  // stops the server and unsets DISPLAY
+  // Starts one with a screen of that size in any case (tests of the window at a screen size).
+  static std::unique_ptr<PrivateDisplay> start(int width, int height);
+  ~PrivateDisplay();  // stops the server and puts DISPLAY back as it was
   PrivateDisplay(const PrivateDisplay&) = delete;
   PrivateDisplay& operator=(const PrivateDisplay&) = delete;
 
   const std::string& display() const { return display_; }
 
  private:
-  PrivateDisplay(int pid, std::string display) : pid_(pid), display_(std::move(display)) {}
+  PrivateDisplay(int pid, std::string display, std::string previous)
+      : pid_(pid), display_(std::move(display)), previous_(std::move(previous)) {}
   int pid_;
-  std::string display_;
+  std::string display_, previous_;
 };
 
 // An executable of that name on PATH, or "".

@@ -7,10 +7,16 @@ namespace dor::ui::settings {
 constexpr const char* kOrganisation = "DOR";
 constexpr const char* kApplication = "dor-gui";
 
-constexpr const char* kWindowGeometry = "window/geometry";
-constexpr const char* kWindowState = "window/state";  // docks and toolbars
+// The window's normal geometry (a QRect) and whether it was maximised; restored only when it
+// fits the screen it opens on.
+constexpr const char* kWindowRect = "window/rect";
+constexpr const char* kWindowMaximised = "window/maximised";
+// Docks and toolbars, one layout for compact screens and one for large ones.
+constexpr const char* kWindowStateCompact = "window/stateCompact";
+constexpr const char* kWindowStateWide = "window/stateWide";
 constexpr const char* kRecentFiles = "files/recent";
-constexpr const char* kLastFolder = "files/lastFolder";
+constexpr const char* kDataFolder = "files/dataFolder";      // where open dialogs start
+constexpr const char* kOutputFolder = "files/outputFolder";  // where save and export dialogs start
 constexpr const char* kPointSize = "view/pointSize";
 constexpr const char* kColourMode = "view/colourMode";
 constexpr const char* kLinkCameras = "view/linkCameras";

@@ -16,6 +16,8 @@ struct PipelineResult;
 
 namespace dor::ui {
 
+struct GroundTruth;
+
 // The four views of the tool.
 enum class ViewKind { A, B, Clusters, Removed };
 constexpr int kViewCount = 4;
@@ -28,6 +30,14 @@ bool viewHasColourModes(ViewKind kind);
 struct SceneData {
   const dor::FramePair* pair = nullptr;
   const dor::PipelineResult* result = nullptr;  // null until the first run
+  const GroundTruth* truth = nullptr;           // null or empty when there is none
+};
+
+// A point shown in a view, as an index into its frame's ORIGINAL input.
+struct PointRef {
+  int frame = 0;  // 0: A, 1: B
+  int index = -1;
+  bool operator==(const PointRef& o) const { return frame == o.frame && index == o.index; }
 };
 
 struct ViewStyle {
@@ -37,6 +47,8 @@ struct ViewStyle {
   double pointSize = 2;
   int fontSize = 15;          // px, legend and title
   int highlightCluster = -1;  // cluster id, -1 for none
+  PointRef marker;            // the picked point, marked in every view (index -1: none)
+  int widthPx = 0;            // the view's width: a longer title wraps (0: never)
   bool legend = true;
   bool title = true;
 };
@@ -46,12 +58,6 @@ struct AutoRanges {
   ValueRange height, intensity;
 };
 AutoRanges autoRanges(const dor::FramePair& pair);
-
-// A point shown in a view, as an index into its frame's ORIGINAL input.
-struct PointRef {
-  int frame = 0;  // 0: A, 1: B
-  int index = -1;
-};
 
 // Builds and updates one view's props in a renderer. Knows nothing of widgets: the window and
 // the offscreen renderer draw through it.

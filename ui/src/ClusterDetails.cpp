@@ -1,0 +1,124 @@
+#include "dor/ui/ClusterDetails.hpp"
+
+#include <QHeaderView>
+#include <QLabel>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include "dor/core/Pipeline.hpp"
+
+namespace dor::ui {
+namespace {
+
+QString percent(double share) {
+  return QString::number(100 * share, 'f', 0) + " %";
+}
+
+QString metres(double v, int decimals = 2) {
+  return QString::number(v, 'f', decimals) + " m";
+}
+
+}  // namespace
+
+std::vector<EvidenceRow> evidenceRows(const dor::Cluster& c, const dor::PipelineParams& params) {
+  const auto& d = params.decision;
+  std::vector<EvidenceRow> rows;
+  QString points = QString::number(c.indices.size());
+  if (!c.taken_along.empty()) points += QString(" + %1 taken along").arg(c.taken_along.size());
+  rows.push_back({"points", points,
+                  c.part_of >= 0 ? QString("a part taken in cluster %1's shadow").arg(c.part_of)
+                                 : QString("never removed below %1").arg(d.min_cluster_points)});
+  rows.push_back({"range", metres(c.range, 1), "from A's sensor"});
+  rows.push_back(
+      {"observed", percent(c.observed_share), "removed only from " + percent(d.min_observed_share)});
+  rows.push_back(
+      {"vacated", percent(c.displaced_share), "of the observed; removed from " + percent(d.displaced_share)});
+  rows.push_back({"evidence",
+                  QString("matched %1, vacated %2, occluded %3, unobserved %4")
+                      .arg(c.judged - c.displaced)
+                      .arg(c.displaced)
+                      .arg(c.occluded)
+                      .arg(c.unobserved),
+                  "points; occluded and unobserved ones are not judged"});
+  rows.push_back(
+      {"tracked to", c.match >= 0 ? QString("cluster %1").arg(c.match) : QString("not tracked"), ""});
+  if (c.match >= 0) {
+    const auto& v = c.displacement;
+    rows.push_back({"displacement",
+                    QString("%1 (%2, %3, %4)")
+                        .arg(metres(v.norm()))
+                        .arg(v.x(), 0, 'f', 2)
+                        .arg(v.y(), 0, 'f', 2)
+                        .arg(v.z(), 0, 'f', 2),
+                    "against the static background's shift"});
+    rows.push_back(
+        {"speed", QString::number(c.speed, 'f', 2) + " m/s",
+         d.motion_cue ? QString("moves from %1 m/s").arg(d.moving_speed) : QString("motion cue off")});
+    rows.push_back(
+        {"aligned", percent(c.aligned_share), "motion counts from " + percent(d.min_motion_inliers)});
+  }
+  rows.push_back(
+      {"motion class", dor::motionClassName(c.motion),
+       QString("stationary below %1 m/s, fast from %2 m/s").arg(d.stationary_speed).arg(d.fast_speed)});
+  return rows;
+}
+
+QString evidenceHeading(const dor::Cluster& c, bool byHand) {
+  return QString("<b>Cluster %1</b> (frame %2): <b>%3</b>%4 &mdash; %5")
+      .arg(c.id)
+      .arg(c.frame == 0 ? "A" : "B")
+      .arg(c.dynamic ? "removed" : "kept")
+      .arg(byHand ? " by hand" : "")
+      .arg(QString::fromStdString(c.reason).toHtmlEscaped());
+}
+
+ClusterDetails::ClusterDetails(QWidget* parent)
+    : QWidget(parent), heading_(new QLabel(this)), table_(new QTableWidget(0, 3, this)) {
+  setObjectName("clusterDetails");
+  heading_->setObjectName("clusterReason");
+  heading_->setWordWrap(true);
+  heading_->setTextFormat(Qt::RichText);
+  heading_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  table_->setHorizontalHeaderLabels({"cue", "value", "rule"});
+  table_->verticalHeader()->setVisible(false);
+  table_->verticalHeader()->setDefaultSectionSize(20);
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setSelectionMode(QAbstractItemView::NoSelection);
+  table_->setWordWrap(false);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(heading_);
+  layout->addWidget(table_, 1);
+  showCluster(nullptr, {}, false);
+}
+
+void ClusterDetails::showCluster(const dor::Cluster* cluster, const dor::PipelineParams& params,
+                                 bool byHand) {
+  if (!cluster) {
+    heading_->setText(
+        "Select a cluster (in the list or by clicking a point) to see why it was removed or kept.");
+    table_->setRowCount(0);
+    return;
+  }
+  heading_->setText(evidenceHeading(*cluster, byHand));
+  const auto rows = evidenceRows(*cluster, params);
+  table_->setRowCount(static_cast<int>(rows.size()));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const int row = static_cast<int>(r);
+    const QString cells[3] = {rows[r].cue, rows[r].value, rows[r].note};
+    for (int col = 0; col < 3; ++col) {
+      auto* item = new QTableWidgetItem(cells[col]);
+      item->setToolTip(cells[col]);
+      table_->setItem(row, col, item);
+    }
+  }
+  table_->resizeColumnToContents(0);
+  table_->resizeColumnToContents(1);
+}
+
+QString ClusterDetails::heading() const {
+  return heading_->text();
+}
+
+}  // namespace dor::ui
