@@ -29,6 +29,9 @@ FramePair loadFramePair(const InputSpec& spec) {
     pair.a = readFrame(spec.a);
     pair.b = readFrame(spec.b);
   }
+  // A frame without points cannot be judged, nor judge the other: an input error.
+  for (const Frame* f : {&pair.a, &pair.b})
+    if (f->size() == 0) throw std::runtime_error(f->source + ": no points (an empty frame)");
   if (spec.viewpoint == InputSpec::Viewpoint::Origin)
     for (Frame* f : {&pair.a, &pair.b})
       if (f->viewpoint) {

@@ -11,6 +11,7 @@
 
 #include "dor/core/Params.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/core/Presets.hpp"
 
 namespace fs = std::filesystem;
 
@@ -106,7 +107,12 @@ TEST(Cli, BadInputsExitTwoNamingTheProblemAndWriteNothing) {
       {"run --kitti " + (dir / "nowhere") + out, "nowhere"},
       {"run --a " + (dir / "a.bin") + out, "--b"},
       {"eval --labels " + (dir / "odd.bin") + " --gt " + (dir / "a.bin"), "odd.bin"},
+      {"run --a " + (dir / "a.bin") + " --b " + (dir / "empty.bin") + out, "empty.bin: no points"},
+      {"run --a " + (dir / "a.bin") + b + out + " --preset no-such-sensor", "no preset 'no-such-sensor'"},
+      {"run --a " + (dir / "a.bin") + b + out + " --overrides " + (dir / "bad.json"),
+       "not a hand decision file"},
   };
+  std::ofstream(dir / "empty.bin");
   for (const auto& c : cases) {
     const auto r = runDor(c.args);
     EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
@@ -128,4 +134,40 @@ TEST(Cli, KittiPairRunAndEval) {
   ASSERT_EQ(std::sscanf(eval.out.c_str(), "SA %lf DA %lf", &sa, &da), 2) << eval.out;
   EXPECT_GE(sa, 99.0);
   EXPECT_GE(da, 80.0);
+}
+
+TEST(Cli, RunAppliesSavedHandDecisions) {
+  TempDir dir;
+  writePair(dir);
+  // The moving panel is the last 41 x 15 points of A: kept by hand.
+  const auto a = dor::readKittiBin(dir / "a.bin");
+  std::vector<int> panel;
+  for (std::size_t i = a.size() - 41 * 15; i < a.size(); ++i) panel.push_back(static_cast<int>(i));
+  nlohmann::json decisions = {{"format", "dor-hand-decisions"},
+                              {"version", 1},
+                              {"decisions", {{{"frame", "A"}, {"decision", "static"}, {"points", panel}}}}};
+  std::ofstream(dir / "overrides.json") << decisions.dump();
+  const auto r = runDor("run --a " + (dir / "a.bin") + " --b " + (dir / "b.bin") + " --out " + (dir / "out") +
+                        " --align off --overrides " + (dir / "overrides.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto labels = dor::readLabels(dir / "out/labels_a.bin");
+  EXPECT_EQ(std::count(labels.begin(), labels.end(), 3), 0);
+  const auto report = nlohmann::json::parse(std::ifstream(dir / "out/report.json"));
+  bool byHand = false;
+  for (const auto& c : report["clusters"]) byHand |= c["reason"] == "kept by hand";
+  EXPECT_TRUE(byHand);
+}
+
+TEST(Cli, APresetSetsItsKeysAndParamsApplyOverIt) {
+  TempDir dir;
+  writePair(dir);
+  std::ofstream(dir / "p.json") << R"({"cluster": {"tolerance": 0.4}})";
+  const auto r = runDor("run --a " + (dir / "a.bin") + " --b " + (dir / "b.bin") + " --out " + (dir / "out") +
+                        " --align off --preset vlp-16 --params " + (dir / "p.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto report = nlohmann::json::parse(std::ifstream(dir / "out/report.json"));
+  const auto expected = dor::loadParamsFile(dir / "p.json", dor::loadPreset("vlp-16"));
+  EXPECT_EQ(report["parameters"], dor::toJson(expected));
+  EXPECT_NE(dor::toJson(expected),
+            dor::toJson(dor::loadParamsFile(dir / "p.json")));  // the preset did something
 }

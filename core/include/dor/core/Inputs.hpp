@@ -30,7 +30,7 @@ struct InputSpec {
 
 // Reads both frames and works out the B-to-A transform: the pose file, else the sequence's
 // poses, else both PCD VIEWPOINTs, else identity (with a warning). Throws std::runtime_error
-// naming the file on bad input.
+// naming the file on bad input, an empty frame included.
 FramePair loadFramePair(const InputSpec& spec);
 
 }  // namespace dor
