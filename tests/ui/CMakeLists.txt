@@ -25,19 +25,23 @@ add_executable(dor_ui_gl_tests
   TestMain.cpp
   HeadlessTest.cpp
   MainWindowTest.cpp
+  DailyUseTest.cpp
 )
-foreach(t dor_ui_tests dor_ui_gl_tests)
+# The window on screens of several sizes; each run starts its own Xvfb of that size.
+add_executable(dor_ui_layout_tests LayoutTest.cpp)
+foreach(t dor_ui_tests dor_ui_gl_tests dor_ui_layout_tests)
   target_compile_options(${t} PRIVATE ${DOR_WARNINGS})
   target_compile_definitions(${t} PRIVATE
     DOR_SHARED_DATA="${DOR_SHARED_DATA}"
-    DOR_GUI_EXE="$<TARGET_FILE:dor-gui>")
+    DOR_GUI_EXE="$<TARGET_FILE:dor-gui>"
+    DOR_BIN="$<TARGET_FILE:dor>")
   target_link_libraries(${t} PRIVATE dor_ui dor_core Qt5::Test GTest::gtest nlohmann_json::nlohmann_json)
   if(TARGET dor_sim)
     target_link_libraries(${t} PRIVATE dor_sim)
     target_compile_definitions(${t} PRIVATE DOR_HAVE_SIM)
   endif()
   vtk_module_autoinit(TARGETS ${t} MODULES ${VTK_LIBRARIES})
-  add_dependencies(${t} dor-gui)
+  add_dependencies(${t} dor-gui dor)
 endforeach()
 target_compile_definitions(dor_ui_tests PRIVATE DOR_TEST_PLATFORM="offscreen")
 
@@ -46,3 +50,8 @@ gtest_discover_tests(dor_ui_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
 gtest_discover_tests(dor_ui_gl_tests DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS gui TIMEOUT 600 RUN_SERIAL TRUE)
+foreach(screen 1280x720 1366x768 1920x1080)
+  add_test(NAME gui_layout_${screen} COMMAND dor_ui_layout_tests)
+  set_tests_properties(gui_layout_${screen} PROPERTIES LABELS gui TIMEOUT 600 RUN_SERIAL TRUE
+    ENVIRONMENT "DOR_TEST_SCREEN=${screen}")
+endforeach()

@@ -29,17 +29,15 @@ std::vector<EvidenceRow> evidenceRows(const dor::Cluster& c, const dor::Pipeline
                   c.part_of >= 0 ? QString("a part taken in cluster %1's shadow").arg(c.part_of)
                                  : QString("never removed below %1").arg(d.min_cluster_points)});
   rows.push_back({"range", metres(c.range, 1), "from A's sensor"});
+  const int matched = c.judged - c.displaced;
   rows.push_back(
-      {"observed", percent(c.observed_share), "removed only from " + percent(d.min_observed_share)});
+      {"observed",
+       QString("%1 (%2 matched + %3 vacated)").arg(percent(c.observed_share)).arg(matched).arg(c.displaced),
+       "removed only from " + percent(d.min_observed_share)});
   rows.push_back(
       {"vacated", percent(c.displaced_share), "of the observed; removed from " + percent(d.displaced_share)});
-  rows.push_back({"evidence",
-                  QString("matched %1, vacated %2, occluded %3, unobserved %4")
-                      .arg(c.judged - c.displaced)
-                      .arg(c.displaced)
-                      .arg(c.occluded)
-                      .arg(c.unobserved),
-                  "points; occluded and unobserved ones are not judged"});
+  rows.push_back({"not judged", QString("%1 occluded, %2 unobserved").arg(c.occluded).arg(c.unobserved),
+                  "hidden in, or outside, the other frame's view"});
   rows.push_back(
       {"tracked to", c.match >= 0 ? QString("cluster %1").arg(c.match) : QString("not tracked"), ""});
   if (c.match >= 0) {
@@ -82,10 +80,14 @@ ClusterDetails::ClusterDetails(QWidget* parent)
   table_->setHorizontalHeaderLabels({"cue", "value", "rule"});
   table_->verticalHeader()->setVisible(false);
   table_->verticalHeader()->setDefaultSectionSize(20);
-  table_->horizontalHeader()->setStretchLastSection(true);
+  // Value and rule share the width and wrap, so that both stay in view in a narrow panel.
+  table_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
+  table_->horizontalHeader()->setSectionResizeMode(2, QHeaderView::Stretch);
+  table_->verticalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->setSelectionMode(QAbstractItemView::NoSelection);
-  table_->setWordWrap(false);
+  table_->setWordWrap(true);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(heading_);
@@ -113,8 +115,6 @@ void ClusterDetails::showCluster(const dor::Cluster* cluster, const dor::Pipelin
       table_->setItem(row, col, item);
     }
   }
-  table_->resizeColumnToContents(0);
-  table_->resizeColumnToContents(1);
 }
 
 QString ClusterDetails::heading() const {

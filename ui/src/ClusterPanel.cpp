@@ -209,8 +209,8 @@ ClusterPanel::ClusterPanel(QWidget* parent)
   summary_->setWordWrap(true);
 
   auto* bar = new QHBoxLayout;
-  bar->addWidget(summary_, 1);
   bar->addWidget(removedOnly_);
+  bar->addStretch(1);
   bar->addWidget(flip_);
   // The list above, the selected cluster's evidence below: both stay in view.
   auto* splitter = new QSplitter(Qt::Vertical, this);
@@ -224,6 +224,7 @@ ClusterPanel::ClusterPanel(QWidget* parent)
   details_->setMinimumHeight(120);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
+  layout->addWidget(summary_);
   layout->addLayout(bar);
   layout->addWidget(splitter, 1);
   layout->addWidget(pointInfo_);

@@ -464,22 +464,23 @@ void MainWindow::applyParams(const dor::PipelineParams& p) {
   if (pair_) runner_->request(p);
 }
 
-void MainWindow::pushParams(const QString& text, const QString& key, const dor::PipelineParams& after) {
-  const dor::PipelineParams before = appliedParams_;
+void MainWindow::pushParams(const QString& text, const QString& key, dor::PipelineParams before,
+                            const dor::PipelineParams& after) {
   appliedParams_ = after;
-  undo_->push(
-      new ParamsCommand(text, key, before, after, [this](const dor::PipelineParams& p) { applyParams(p); }));
+  undo_->push(new ParamsCommand(text, key, std::move(before), after,
+                                [this](const dor::PipelineParams& p) { applyParams(p); }));
 }
 
 void MainWindow::setParams(const dor::PipelineParams& p) {
   if (sameParams(p, params())) return;
+  const dor::PipelineParams before = appliedParams_;
   applyParams(p);
-  pushParams("set the parameters", {}, p);
+  pushParams("set the parameters", {}, before, p);
 }
 
 void MainWindow::paramChanged(const QString& key) {
   if (applyingParams_) return;
-  pushParams(QString("%1 = %2").arg(key).arg(params_->value(key)), key, params());
+  pushParams(QString("%1 = %2").arg(key).arg(params_->value(key)), key, appliedParams_, params());
   const auto problems = params().validate();
   params_->showProblems(problems);
   if (!problems.empty()) {
@@ -560,15 +561,18 @@ std::shared_ptr<const dor::PipelineResult> MainWindow::result() const {
 // The shown result changed: a run, a hand decision, an undo.
 void MainWindow::onShownChanged() {
   const auto shown = decisions_->shown();
-  views_->setResult(shown);
-  if (!shown) return;
+  // The selection follows its cluster by its points; a picked point's info is stale now.
   int selected = -1;
-  if (!selectedPoints_.empty()) {
+  if (shown && !selectedPoints_.empty()) {
     selected = dor::findDecidedCluster(*shown, {selectedFrame_, selectedPoints_, false});
     if (selected < 0) selectedPoints_.clear();
   }
-  views_->setHighlight(selected, false);
-  clearPointInfo();
+  views_->setHighlight(selected, false, false);
+  pointInfo_.clear();
+  clusters_->setPointInfo({});
+  views_->setMarker({}, false);
+  views_->setResult(shown);
+  if (!shown) return;
   const int unmatched = decisions_->unmatched();
   if (unmatched)
     note(QString("%1 hand decision(s) find no cluster in this run; they come back with their object")
@@ -809,14 +813,31 @@ QString MainWindow::stageTimesText() const {
   double total = 0;
   for (const auto& s : stages_) {
     const bool redone = std::find(recomputed_.begin(), recomputed_.end(), s.name) != recomputed_.end();
-    parts << QString("%1%2 %3").arg(QString::fromStdString(s.name), redone ? "*" : "", fmt(s.ms, 1));
+    parts << QString("%1%2 %3").arg(QString::fromStdString(s.name), redone ? "*" : "", fmt(s.ms, 0));
     if (redone) total += s.ms;
   }
-  return parts.join("  ") + QString(" ms  (* recomputed by this run: %1 ms)").arg(fmt(total, 1));
+  return parts.join("  ") + QString(" ms (*: recomputed, %1 ms)").arg(fmt(total, 0));
 }
 
 void MainWindow::updateStageTimes() {
-  timesLabel_->setText(stageTimesText());
+  const QString full = stageTimesText();
+  // A small screen shows the sum; the stages are in the tooltip.
+  const QScreen* screen = QGuiApplication::primaryScreen();
+  QString shown = full;
+  if (screen && isCompactScreen(screen->availableGeometry()) && !stages_.empty()) {
+    double total = 0;
+    for (const auto& s : stages_)
+      if (std::find(recomputed_.begin(), recomputed_.end(), s.name) != recomputed_.end()) total += s.ms;
+    shown = QString("run %1 ms, %2 of %3 stages recomputed")
+                .arg(fmt(total, 0))
+                .arg(recomputed_.size())
+                .arg(stages_.size());
+  }
+  timesLabel_->setText(shown);
+  timesLabel_->setToolTip(
+      full +
+      "\n\nA parameter change re-runs only the stages from the one it belongs to; * marks the "
+      "stages this run recomputed, the others came from the cache.");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -45,6 +45,8 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
       auto* box = new QGroupBox(QString::fromStdString(groupTitle(p.group)), this);
       auto* form = new QFormLayout(box);
       form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+      // A narrow panel (a small screen) puts long labels above their slider.
+      form->setRowWrapPolicy(QFormLayout::WrapLongRows);
       form->setContentsMargins(6, 4, 6, 4);
       layout->addWidget(box);
       groups_.push_back(box);
@@ -78,6 +80,7 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
     row.slider->setObjectName(key);
     row.slider->setRange(0, kSliderTicks);
     row.slider->setToolTip(tip);
+    row.slider->setMinimumWidth(80);  // a narrower row goes below its label instead
     row.spin = new QDoubleSpinBox(field);
     row.spin->setObjectName(key + ".spin");
     row.spin->setDecimals(p.decimals);

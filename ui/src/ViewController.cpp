@@ -130,7 +130,7 @@ Image ViewController::render(int view, QSize size) const {
 // ---------------------------------------------------------------------------------------------
 // Style
 
-void ViewController::setHighlight(int clusterId, bool centre) {
+void ViewController::setHighlight(int clusterId, bool centre, bool redraw) {
   highlight_ = clusterId;
   if (centre && result_ && clusterId >= 0) {
     for (const auto& c : result_->clusters) {
@@ -145,12 +145,12 @@ void ViewController::setHighlight(int clusterId, bool centre) {
       }
     }
   }
-  refresh();
+  if (redraw) refresh();
 }
 
-void ViewController::setMarker(const PointRef& point) {
+void ViewController::setMarker(const PointRef& point, bool redraw) {
   marker_ = point;
-  refresh();
+  if (redraw) refresh();
 }
 
 void ViewController::setColourMode(ColourMode mode) {

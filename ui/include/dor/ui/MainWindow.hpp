@@ -182,7 +182,9 @@ class MainWindow : public QMainWindow {
   void paramChanged(const QString& key);
   // Shows `params` in the panel and runs them (the undo commands' way in).
   void applyParams(const dor::PipelineParams& params);
-  void pushParams(const QString& text, const QString& key, const dor::PipelineParams& after);
+  // `before` by value: it is often appliedParams_ itself, which this changes.
+  void pushParams(const QString& text, const QString& key, dor::PipelineParams before,
+                  const dor::PipelineParams& after);
   void clearPointInfo();
   void rebuildRecentMenu();
   void rebuildPresetMenu();

@@ -45,10 +45,11 @@ class ViewController : public QObject {
   bool hasTruth() const;
 
   // The selected cluster (-1: none), drawn highlighted; `centre` moves the cameras onto it.
-  void setHighlight(int clusterId, bool centre);
+  // Without `redraw` the change shows with the next refresh (several changes, one redraw).
+  void setHighlight(int clusterId, bool centre, bool redraw = true);
   int highlight() const { return highlight_; }
   // The picked point's marker (index -1: none).
-  void setMarker(const PointRef& point);
+  void setMarker(const PointRef& point, bool redraw = true);
   const PointRef& marker() const { return marker_; }
 
   void setColourMode(ColourMode mode);
