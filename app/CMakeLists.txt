@@ -14,6 +14,9 @@ if(TARGET dor_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dor/DemoCommand.cpp)
   target_compile_definitions(dor PRIVATE DOR_HAVE_DEMO)
 endif()
 
+include(GNUInstallDirs)
+install(TARGETS dor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(DOR_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
   add_subdirectory(gui)
 endif()

@@ -22,4 +22,4 @@ set_property(SOURCE src/Presets.cpp APPEND PROPERTY COMPILE_DEFINITIONS
   DOR_SOURCE_PRESET_DIR="${PROJECT_SOURCE_DIR}/resources/presets")
 target_include_directories(dor_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(dor_core PRIVATE ${DOR_WARNINGS})
-target_link_libraries(dor_core PUBLIC Eigen3::Eigen dor_pcl nlohmann_json::nlohmann_json nanoflann::nanoflann Threads::Threads)
+target_link_libraries(dor_core PUBLIC Eigen3::Eigen dor_pcl nlohmann_json::nlohmann_json nanoflann::nanoflann TBB::tbb Threads::Threads)

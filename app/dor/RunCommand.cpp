@@ -21,7 +21,7 @@ void addRunCommand(CLI::App& app) {
     const auto params = options->params();
     const auto decisions =
         overrides->empty() ? dor::HandDecisionFile{} : dor::loadHandDecisionsFile(*overrides);
-    const auto pair = dor::loadFramePair(options->resolve());
+    const auto pair = dor::loadFramePair(options->resolve(), params.align);
     auto result = dor::runPipeline(pair, params);
     const auto found = dor::applyHandDecisions(result, decisions.decisions);
     for (std::size_t k = 0; k < found.size(); ++k)

@@ -360,7 +360,7 @@ TEST_F(Daily, GroundTruthColoursTheViewsAndScoresLive) {
   const Image outcome = toImage(window_->viewport(ViewKind::A)->grabImage());
   EXPECT_GT(pixelsOf(outcome, colours::kRemoved), 0) << "no moving point removed";
   // Removing everything judged: the score follows the slider.
-  ASSERT_TRUE(shown([&] { window_->paramPanel()->slider("decision.displaced_share")->setValue(0); }));
+  ASSERT_TRUE(shown([&] { window_->paramPanel()->slider("decision.evidence.vacated_share")->setValue(0); }));
   EXPECT_NE(window_->scoreText(), before);
   EXPECT_GT(pixelsOf(toImage(window_->viewport(ViewKind::A)->grabImage()), colours::kWronglyRemoved), 0);
   window_->setColourMode(ColourMode::Height);
@@ -377,8 +377,8 @@ TEST_F(Daily, TheKittiPairShowsItsTruthAndScore) {
   window_->setColourMode(ColourMode::Truth);
   EXPECT_GT(pixelsOf(toImage(window_->viewport(ViewKind::A)->grabImage()), colours::kMissed), 0);
   // The score moves with the parameters: with nothing removed DA drops to 0.
-  ASSERT_TRUE(shown([&] { window_->paramPanel()->setValue("decision.displaced_share", 1.0); }));
-  ASSERT_TRUE(shown([&] { window_->paramPanel()->setValue("decision.motion_cue", 0); }));
+  ASSERT_TRUE(shown([&] { window_->paramPanel()->setValue("decision.evidence.vacated_share", 1.0); }));
+  ASSERT_TRUE(shown([&] { window_->paramPanel()->setValue("decision.motion.enabled", 0); }));
   EXPECT_NE(window_->scoreText(), score);
   window_->setColourMode(ColourMode::Height);
 }
@@ -400,7 +400,7 @@ TEST_F(Daily, ClickingAPointSelectsItsClusterAndMarksIt) {
       QString("Cluster %1").arg(window_->selectedCluster())));
   EXPECT_GT(pixelsOf(toImage(view->grabImage()), colours::kMarker), 0) << "no marker at the picked point";
   // New data: the point's info and marker go.
-  ASSERT_TRUE(shown([&] { window_->paramPanel()->setValue("decision.displaced_share", 0.45); }));
+  ASSERT_TRUE(shown([&] { window_->paramPanel()->setValue("decision.evidence.vacated_share", 0.45); }));
   EXPECT_TRUE(window_->pointInfo().isEmpty());
   EXPECT_EQ(pixelsOf(toImage(view->grabImage()), colours::kMarker), 0);
 }
@@ -432,25 +432,25 @@ TEST_F(Daily, TheGapBoxFollowsTheSequenceAndPageKeysStepWhateverHasFocus) {
 TEST_F(Daily, ParameterChangesAreUndoneOnTheSameStack) {
   ASSERT_TRUE(shown([&] { window_->openSequence(sequence(), 0); }));
   const auto removedBefore = window_->result()->count(window_->result()->a, dor::PointLabel::Dynamic);
-  ASSERT_TRUE(shown([&] { window_->paramPanel()->slider("decision.displaced_share")->setValue(0); }));
+  ASSERT_TRUE(shown([&] { window_->paramPanel()->slider("decision.evidence.vacated_share")->setValue(0); }));
   EXPECT_GT(window_->result()->count(window_->result()->a, dor::PointLabel::Dynamic), removedBefore);
   // A hand decision after it, then both undone in turn.
   window_->flipCluster(window_->result()->clusters.front().id);
   window_->undoStack()->undo();  // the flip
-  EXPECT_DOUBLE_EQ(window_->params().decision.displaced_share, 0.0);
+  EXPECT_DOUBLE_EQ(window_->params().decision.evidence.vacated_share, 0.0);
   ASSERT_TRUE(shown([&] { window_->undoStack()->undo(); }));  // the slider
-  EXPECT_DOUBLE_EQ(window_->params().decision.displaced_share, 0.5);
-  EXPECT_DOUBLE_EQ(window_->paramPanel()->spinBox("decision.displaced_share")->value(), 0.5);
+  EXPECT_DOUBLE_EQ(window_->params().decision.evidence.vacated_share, 0.5);
+  EXPECT_DOUBLE_EQ(window_->paramPanel()->spinBox("decision.evidence.vacated_share")->value(), 0.5);
   EXPECT_EQ(window_->result()->count(window_->result()->a, dor::PointLabel::Dynamic), removedBefore);
   ASSERT_TRUE(shown([&] { window_->undoStack()->redo(); }));
-  EXPECT_DOUBLE_EQ(window_->params().decision.displaced_share, 0.0);
+  EXPECT_DOUBLE_EQ(window_->params().decision.evidence.vacated_share, 0.0);
   // A preset is one step too.
   ASSERT_TRUE(shown([&] { window_->applyPreset("vlp-16"); }));
-  EXPECT_DOUBLE_EQ(window_->params().change.image_elevation_deg, 2.0);
-  EXPECT_DOUBLE_EQ(window_->params().decision.displaced_share, 0.5);  // over the defaults
+  EXPECT_DOUBLE_EQ(window_->params().change.visibility.image_elevation_deg, 2.0);
+  EXPECT_DOUBLE_EQ(window_->params().decision.evidence.vacated_share, 0.5);  // over the defaults
   ASSERT_TRUE(shown([&] { window_->undoStack()->undo(); }));
-  EXPECT_DOUBLE_EQ(window_->params().change.image_elevation_deg, 0.4);
-  EXPECT_DOUBLE_EQ(window_->params().decision.displaced_share, 0.0);
+  EXPECT_DOUBLE_EQ(window_->params().change.visibility.image_elevation_deg, 0.4);
+  EXPECT_DOUBLE_EQ(window_->params().decision.evidence.vacated_share, 0.0);
 }
 
 TEST_F(Daily, ScreenshotsLargerThanTheViewScalePointsAndText) {

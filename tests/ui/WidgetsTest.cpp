@@ -4,12 +4,17 @@
 #include <QAction>
 #include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QLabel>
+#include <QLineEdit>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QTableView>
+#include <QTableWidget>
 #include <QTest>
 #include <nlohmann/json.hpp>
 
+#include "dor/core/Pipeline.hpp"
+#include "dor/ui/ClusterDetails.hpp"
 #include "dor/ui/ClusterPanel.hpp"
 #include "dor/ui/HelpOverlay.hpp"
 #include "dor/ui/ParamPanel.hpp"
@@ -62,11 +67,11 @@ TEST(ParamPanel, SetParamsShowsValuesWithoutEmitting) {
   ParamPanel panel;
   QSignalSpy spy(&panel, &ParamPanel::paramChanged);
   dor::PipelineParams p;
-  p.change.octree_resolution = 0.7;
+  p.change.octree.resolution = 0.7;
   p.outliers.enabled = false;
   panel.setParams(p);
   EXPECT_EQ(spy.count(), 0);
-  EXPECT_DOUBLE_EQ(panel.spinBox("change.octree_resolution")->value(), 0.7);
+  EXPECT_DOUBLE_EQ(panel.spinBox("change.octree.resolution")->value(), 0.7);
   EXPECT_FALSE(panel.checkBox("outliers.enabled")->isChecked());
   panel.checkBox("outliers.enabled")->setChecked(true);
   EXPECT_EQ(spy.count(), 1);
@@ -76,13 +81,51 @@ TEST(ParamPanel, SetParamsShowsValuesWithoutEmitting) {
 TEST(ParamPanel, GreysOutWhatCannotChangeTheResult) {
   ParamPanel panel;
   // Visibility evidence on (the default): the octree is not used.
-  EXPECT_FALSE(panel.spinBox("change.octree_resolution")->isEnabled());
-  EXPECT_FALSE(panel.slider("change.octree_resolution")->isEnabled());
-  EXPECT_FALSE(panel.checkBox("change.neighbour_voxels")->isEnabled());
-  EXPECT_TRUE(panel.spinBox("change.match_tolerance")->isEnabled());
-  panel.setValue("change.visibility", 0);
-  EXPECT_TRUE(panel.spinBox("change.octree_resolution")->isEnabled());
-  EXPECT_TRUE(panel.checkBox("change.neighbour_voxels")->isEnabled());
+  EXPECT_FALSE(panel.spinBox("change.octree.resolution")->isEnabled());
+  EXPECT_FALSE(panel.slider("change.octree.resolution")->isEnabled());
+  EXPECT_FALSE(panel.checkBox("change.octree.neighbour_voxels")->isEnabled());
+  EXPECT_TRUE(panel.spinBox("change.visibility.match_tolerance")->isEnabled());
+  panel.setValue("change.visibility.enabled", 0);
+  EXPECT_TRUE(panel.spinBox("change.octree.resolution")->isEnabled());
+  EXPECT_TRUE(panel.checkBox("change.octree.neighbour_voxels")->isEnabled());
+}
+
+TEST(ParamPanel, AGreyedParameterSaysWhichSwitchBringsItBack) {
+  ParamPanel panel;
+  const QString tip = panel.spinBox("change.octree.resolution")->toolTip();
+  EXPECT_TRUE(tip.contains("No effect with the current settings")) << tip.toStdString();
+  EXPECT_TRUE(tip.contains("change.visibility.enabled")) << tip.toStdString();
+  EXPECT_TRUE(tip.contains("is off")) << tip.toStdString();
+  EXPECT_FALSE(panel.spinBox("cluster.tolerance")->toolTip().contains("No effect"));
+}
+
+TEST(ParamPanel, MarksValuesThatDifferFromTheDefaults) {
+  ParamPanel panel;
+  EXPECT_FALSE(panel.differsFromDefault("cluster.tolerance"));
+  EXPECT_FALSE(panel.label("cluster.tolerance")->font().bold());
+  panel.setValue("cluster.tolerance", 0.8);
+  EXPECT_TRUE(panel.differsFromDefault("cluster.tolerance"));
+  EXPECT_TRUE(panel.label("cluster.tolerance")->font().bold());
+  EXPECT_TRUE(panel.spinBox("cluster.tolerance")->toolTip().contains("Default: 0.50"))
+      << panel.spinBox("cluster.tolerance")->toolTip().toStdString();
+  panel.setParams({});
+  EXPECT_FALSE(panel.label("cluster.tolerance")->font().bold());
+}
+
+TEST(ParamPanel, TheFilterBoxNarrowsTheList) {
+  ParamPanel panel;
+  panel.show();
+  panel.filterBox()->setText("tolerance");
+  EXPECT_TRUE(panel.isShown("cluster.tolerance"));
+  EXPECT_TRUE(panel.isShown("change.visibility.match_tolerance"));
+  EXPECT_FALSE(panel.isShown("outliers.k"));
+  // A group title matches all of its parameters.
+  panel.setFilter("ground");
+  EXPECT_TRUE(panel.isShown("ground.max_planes"));
+  EXPECT_FALSE(panel.isShown("cluster.tolerance"));
+  panel.setFilter({});
+  for (const auto& info : dor::paramInfos())
+    EXPECT_TRUE(panel.isShown(QString::fromStdString(info.key))) << info.key;
 }
 
 TEST(ParamPanel, MarksTheParametersAProblemNames) {
@@ -117,6 +160,52 @@ TEST(ClusterPanel, ShowsEveryFieldIncludingNewOnes) {
   for (const char* h :
        {"id", "frame", "points", "range (m)", "displaced", "decision", "reason", "future evidence"})
     EXPECT_TRUE(headers.contains(h)) << h << " not in " << headers.join(",").toStdString();
+}
+
+TEST(ClusterPanel, TheReasonComesRightAfterTheId) {
+  ClusterPanel panel;
+  panel.setClusters(clusters(), {}, -1);
+  EXPECT_EQ(panel.columnOf("id"), 0);
+  EXPECT_EQ(panel.columnOf("reason"), 1);
+  EXPECT_EQ(panel.columnOf("decision"), 2);
+}
+
+TEST(ClusterDetails, ShowTheEvidenceAndTheRuleOfEachCue) {
+  dor::Cluster c;
+  c.id = 7;
+  c.frame = 0;
+  c.indices.assign(120, 0);
+  c.judged = 100;
+  c.displaced = 80;
+  c.displaced_share = 0.8;
+  c.observed_share = 100.0 / 120;
+  c.match = 12;
+  c.speed = 9.5;
+  c.dynamic = true;
+  c.reason = "vacated 80% of observed points >= 50%";
+  dor::PipelineParams params;
+  params.decision.evidence.vacated_share = 0.6;
+  const auto rows = evidenceRows(c, params);
+  auto row = [&](const QString& cue) {
+    for (const auto& r : rows)
+      if (r.cue == cue) return r;
+    return EvidenceRow{};
+  };
+  EXPECT_EQ(row("vacated").value, "80 %");
+  EXPECT_TRUE(row("vacated").note.contains("60 %")) << row("vacated").note.toStdString();
+  EXPECT_TRUE(row("observed").value.contains("20 matched + 80 vacated"))
+      << row("observed").value.toStdString();
+  EXPECT_EQ(row("tracked to").value, "cluster 12");
+  EXPECT_TRUE(row("speed").value.startsWith("9.50"));
+  ClusterDetails pane;
+  pane.showCluster(&c, params, true);
+  EXPECT_TRUE(pane.heading().contains("removed")) << pane.heading().toStdString();
+  EXPECT_TRUE(pane.heading().contains("by hand"));
+  EXPECT_TRUE(pane.heading().contains("vacated 80% of observed points &gt;= 50%"))
+      << pane.heading().toStdString();
+  EXPECT_EQ(pane.table()->rowCount(), static_cast<int>(rows.size()));
+  pane.showCluster(nullptr, params, false);
+  EXPECT_EQ(pane.table()->rowCount(), 0);
 }
 
 TEST(ClusterPanel, SelectionAndFlipRequests) {

@@ -21,21 +21,22 @@ QString metres(double v, int decimals = 2) {
 }  // namespace
 
 std::vector<EvidenceRow> evidenceRows(const dor::Cluster& c, const dor::PipelineParams& params) {
-  const auto& d = params.decision;
+  const auto& evidence = params.decision.evidence;
+  const auto& motion = params.decision.motion;
   std::vector<EvidenceRow> rows;
   QString points = QString::number(c.indices.size());
   if (!c.taken_along.empty()) points += QString(" + %1 taken along").arg(c.taken_along.size());
   rows.push_back({"points", points,
                   c.part_of >= 0 ? QString("a part taken in cluster %1's shadow").arg(c.part_of)
-                                 : QString("never removed below %1").arg(d.min_cluster_points)});
+                                 : QString("never removed below %1").arg(evidence.min_cluster_points)});
   rows.push_back({"range", metres(c.range, 1), "from A's sensor"});
   const int matched = c.judged - c.displaced;
   rows.push_back(
       {"observed",
        QString("%1 (%2 matched + %3 vacated)").arg(percent(c.observed_share)).arg(matched).arg(c.displaced),
-       "removed only from " + percent(d.min_observed_share)});
-  rows.push_back(
-      {"vacated", percent(c.displaced_share), "of the observed; removed from " + percent(d.displaced_share)});
+       "removed only from " + percent(evidence.min_observed_share)});
+  rows.push_back({"vacated", percent(c.displaced_share),
+                  "of the observed; removed from " + percent(evidence.vacated_share)});
   rows.push_back({"not judged", QString("%1 occluded, %2 unobserved").arg(c.occluded).arg(c.unobserved),
                   "hidden in, or outside, the other frame's view"});
   rows.push_back(
@@ -51,13 +52,14 @@ std::vector<EvidenceRow> evidenceRows(const dor::Cluster& c, const dor::Pipeline
                     "against the static background's shift"});
     rows.push_back(
         {"speed", QString::number(c.speed, 'f', 2) + " m/s",
-         d.motion_cue ? QString("moves from %1 m/s").arg(d.moving_speed) : QString("motion cue off")});
+         motion.enabled ? QString("moves from %1 m/s").arg(motion.moving_speed) : QString("motion cue off")});
     rows.push_back(
-        {"aligned", percent(c.aligned_share), "motion counts from " + percent(d.min_motion_inliers)});
+        {"aligned", percent(c.aligned_share), "motion counts from " + percent(motion.min_aligned_share)});
   }
-  rows.push_back(
-      {"motion class", dor::motionClassName(c.motion),
-       QString("stationary below %1 m/s, fast from %2 m/s").arg(d.stationary_speed).arg(d.fast_speed)});
+  rows.push_back({"motion class", dor::motionClassName(c.motion),
+                  QString("stationary below %1 m/s, fast from %2 m/s")
+                      .arg(motion.stationary_speed)
+                      .arg(motion.fast_speed)});
   return rows;
 }
 

@@ -126,6 +126,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), undo_(new QUndoSt
   connect(decisions_, &HandDecisionModel::shownChanged, this, [this] { onShownChanged(); });
 
   buildDocks();
+  loadedAlign_ = dor::toJson(params()).at("align").dump();
   actions_ = std::make_unique<WindowActions>(*this);
   help_ = new HelpOverlay(central);
   help_->setActions(findChildren<QAction*>());
@@ -455,13 +456,28 @@ void MainWindow::applyParams(const dor::PipelineParams& p) {
   params_->setParams(p);
   applyingParams_ = false;
   appliedParams_ = p;
-  const auto problems = p.validate();
+  run();
+}
+
+void MainWindow::run() {
+  const auto problems = params().validate();
   params_->showProblems(problems);
   if (!problems.empty()) {
     note("not run: " + QString::fromStdString(problems.front()));
     return;
   }
-  if (pair_) runner_->request(p);
+  // The registration runs when the pair loads: new align.* parameters load it again.
+  const std::string align = dor::toJson(params()).at("align").dump();
+  if (align != loadedAlign_) {
+    loadedAlign_ = align;
+    loader_->setAlignParams(params().align);
+    if (pair_ && pair_->transform.registered) {
+      note("registering B to A again with the new align parameters ...");
+      loader_->reload();
+      return;
+    }
+  }
+  if (pair_) runner_->request(params());
 }
 
 void MainWindow::pushParams(const QString& text, const QString& key, dor::PipelineParams before,
@@ -481,13 +497,7 @@ void MainWindow::setParams(const dor::PipelineParams& p) {
 void MainWindow::paramChanged(const QString& key) {
   if (applyingParams_) return;
   pushParams(QString("%1 = %2").arg(key).arg(params_->value(key)), key, appliedParams_, params());
-  const auto problems = params().validate();
-  params_->showProblems(problems);
-  if (!problems.empty()) {
-    note("not run: " + QString::fromStdString(problems.front()));
-    return;
-  }
-  if (pair_) runner_->request(params());
+  run();
 }
 
 bool MainWindow::loadPreset(const QString& path) {

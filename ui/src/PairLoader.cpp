@@ -131,6 +131,7 @@ void PairLoader::start(bool stepped, bool fitGap) {
   const dor::InputSpec spec = pendingSpec_;
   const std::string labelsA = pendingLabelsA_.toStdString(), labelsB = pendingLabelsB_.toStdString();
   const bool demo = pendingDemo_;
+  const dor::AlignParams alignParams = alignParams_;
   auto* watcher = new QFutureWatcher<Outcome>(this);
   connect(watcher, &QFutureWatcher<Outcome>::finished, this, [this, watcher, serial, demo] {
     watcher->deleteLater();
@@ -153,7 +154,7 @@ void PairLoader::start(bool stepped, bool fitGap) {
     else
       emit failed(outcome.error);
   });
-  watcher->setFuture(QtConcurrent::run([spec, labelsA, labelsB, demo, stepped, fitGap] {
+  watcher->setFuture(QtConcurrent::run([spec, labelsA, labelsB, demo, stepped, fitGap, alignParams] {
     Outcome outcome;
     outcome.spec = spec;
     try {
@@ -177,7 +178,7 @@ void PairLoader::start(bool stepped, bool fitGap) {
                                      std::to_string(s.index_b) + " is beyond the " + std::to_string(n) +
                                      " scans");
         }
-        pair = std::make_shared<dor::FramePair>(dor::loadFramePair(outcome.spec));
+        pair = std::make_shared<dor::FramePair>(dor::loadFramePair(outcome.spec, alignParams));
         outcome.loaded.description = describe(outcome.spec);
         outcome.loaded.key = QString::fromStdString(pair->a.source + "\n" + pair->b.source);
       }

@@ -107,7 +107,7 @@ ParamPanel::ParamPanel(QWidget* parent) : QWidget(parent) {
   setParams(params_);
 }
 
-void ParamPanel::show(Row& row, double value) {
+void ParamPanel::showValue(Row& row, double value) {
   if (row.check) {
     const QSignalBlocker block(row.check);
     row.check->setChecked(value != 0);
@@ -121,7 +121,7 @@ void ParamPanel::show(Row& row, double value) {
 void ParamPanel::changed(Row& row, double value) {
   if (row.ui.type != ParamInfo::Type::Double) value = std::round(value);
   const double before = getParam(params_, row.ui.key);
-  show(row, value);
+  showValue(row, value);
   if (value == before) return;
   setParam(params_, row.ui.key, value);
   updateMarks();
@@ -205,7 +205,7 @@ QLabel* ParamPanel::label(const QString& key) const {
 
 void ParamPanel::setParams(const dor::PipelineParams& params) {
   params_ = params;
-  for (auto& [key, row] : rows_) show(row, getParam(params_, row.ui.key));
+  for (auto& [key, row] : rows_) showValue(row, getParam(params_, row.ui.key));
   updateMarks();
   showProblems({});
 }

@@ -65,6 +65,16 @@ bool viewHasColourModes(ViewKind kind) {
   return kind == ViewKind::A || kind == ViewKind::B;
 }
 
+std::unordered_map<int, int> clusterColourIds(const dor::PipelineResult& result) {
+  std::unordered_map<int, int> frameOf, ids;
+  for (const auto& c : result.clusters) frameOf[c.id] = c.frame;
+  for (const auto& c : result.clusters) {
+    const auto partner = frameOf.find(c.match);
+    ids[c.id] = c.frame == 1 && partner != frameOf.end() && partner->second == 0 ? c.match : c.id;
+  }
+  return ids;
+}
+
 AutoRanges autoRanges(const dor::FramePair& pair) {
   std::vector<float> z, intensity;
   z.reserve(pair.a.size());
@@ -459,10 +469,7 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
     for (const auto& c : result->clusters)
       if (c.id == style.highlightCluster) selected = &c;
 
-  // One object, one colour: a cluster of B tracked to one of A takes that one's colour.
-  std::unordered_map<int, int> colourKey;
-  if (result)
-    for (const auto& c : result->clusters) colourKey[c.id] = c.frame == 1 && c.match >= 0 ? c.match : c.id;
+  const auto colourKey = result ? clusterColourIds(*result) : std::unordered_map<int, int>{};
   auto clusterRgb = [&](int id) {
     const auto it = colourKey.find(id);
     return clusterColour(it == colourKey.end() ? id : it->second);

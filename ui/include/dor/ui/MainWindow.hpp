@@ -182,6 +182,8 @@ class MainWindow : public QMainWindow {
   void paramChanged(const QString& key);
   // Shows `params` in the panel and runs them (the undo commands' way in).
   void applyParams(const dor::PipelineParams& params);
+  // Runs the shown parameters (or loads the pair again when the registration's changed).
+  void run();
   // `before` by value: it is often appliedParams_ itself, which this changes.
   void pushParams(const QString& text, const QString& key, dor::PipelineParams before,
                   const dor::PipelineParams& after);
@@ -218,6 +220,7 @@ class MainWindow : public QMainWindow {
   std::vector<dor::StageStats> stages_;
   QStringList shownWarnings_;
   dor::PipelineParams appliedParams_;  // what the undo stack last recorded
+  std::string loadedAlign_;            // the align group the loader was given last (JSON)
   // The selected cluster, kept by its points so that it stays selected through re-runs.
   std::vector<int> selectedPoints_;
   int selectedFrame_ = 0;

@@ -45,6 +45,10 @@ class PairLoader : public QObject {
   // The same input again with another alignment (the window's alignment choice).
   void setAlign(dor::InputSpec::Align align);
   dor::InputSpec::Align align() const { return spec_.align; }
+  // The registration's parameters for the loads that follow (the window's align.* group).
+  void setAlignParams(const dor::AlignParams& params) { alignParams_ = params; }
+  // The shown input loaded again (new registration parameters).
+  void reload() { setAlign(align()); }
 
   // Sequence stepping; each returns false (and loads nothing) when there is no such pair. A
   // step keeps every option of the input but those that describe the first pair alone (the
@@ -83,6 +87,7 @@ class PairLoader : public QObject {
   dor::InputSpec pendingSpec_;
   QString pendingLabelsA_, pendingLabelsB_;
   bool pendingDemo_ = false;
+  dor::AlignParams alignParams_;
   bool busy_ = false;
   std::uint64_t serial_ = 0;
 };

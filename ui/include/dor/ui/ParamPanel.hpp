@@ -61,7 +61,7 @@ class ParamPanel : public QWidget {
     QDoubleSpinBox* spin = nullptr;
     QCheckBox* check = nullptr;
   };
-  void show(Row& row, double value);
+  void showValue(Row& row, double value);
   void changed(Row& row, double value);
   // Greys out what has no effect and marks what differs from the defaults.
   void updateMarks();

@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 
 #include "dor/ui/ColourMaps.hpp"
 
@@ -52,6 +53,10 @@ struct ViewStyle {
   bool legend = true;
   bool title = true;
 };
+
+// The palette index of each cluster's colour: its id, or for a cluster of B tracked to one of
+// A, that one's, so that one object has one colour in both frames.
+std::unordered_map<int, int> clusterColourIds(const dor::PipelineResult& result);
 
 // Auto colour ranges from frame A: 2nd to 98th percentile of height and intensity.
 struct AutoRanges {
