@@ -14,6 +14,7 @@
 #include <QSpinBox>
 #include <QTemporaryDir>
 #include <QTimer>
+#include <QToolBar>
 #include <QUndoStack>
 #include <fstream>
 
@@ -480,4 +481,23 @@ TEST_F(Daily, AnEmptyFrameIsRefusedWithItsName) {
   EXPECT_TRUE(errors[0][0].toString().contains("empty.bin: no points"))
       << errors[0][0].toString().toStdString();
   EXPECT_EQ(window_->pair(), before);
+}
+
+TEST_F(Daily, ToolBarActionsAndTheWindowHaveTheirIcons) {
+  auto drawn = [](const QIcon& icon) {
+    const QImage image = icon.pixmap(24, 24).toImage().convertToFormat(QImage::Format_ARGB32);
+    int opaque = 0;
+    for (int y = 0; y < image.height(); ++y)
+      for (int x = 0; x < image.width(); ++x) opaque += qAlpha(image.pixel(x, y)) > 128;
+    return opaque;
+  };
+  EXPECT_GT(drawn(window_->windowIcon()), 100);
+  int withIcons = 0;
+  for (auto* bar : window_->findChildren<QToolBar*>())
+    for (auto* action : bar->actions()) {
+      if (action->isSeparator() || action->icon().isNull()) continue;
+      EXPECT_GT(drawn(action->icon()), 20) << action->text().toStdString();
+      ++withIcons;
+    }
+  EXPECT_GE(withIcons, 12);
 }

@@ -6,10 +6,12 @@
 
 #include <QVTKOpenGLNativeWidget.h>
 #include <QApplication>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QGuiApplication>
 #include <QHeaderView>
 #include <QLabel>
+#include <QListWidget>
 #include <QScreen>
 #include <QSettings>
 #include <QSignalSpy>
@@ -21,6 +23,7 @@
 #include "dor/core/Pipeline.hpp"
 #include "dor/ui/ClusterDetails.hpp"
 #include "dor/ui/ClusterPanel.hpp"
+#include "dor/ui/InputPanel.hpp"
 #include "dor/ui/MainWindow.hpp"
 #include "dor/ui/PrivateDisplay.hpp"
 #include "dor/ui/ScreenFit.hpp"
@@ -88,6 +91,14 @@ TEST(Layout, FreshSettingsFitTheScreenAndKeepEveryViewUsable) {
   for (const char* name : {"parametersDock", "clustersDock", "inputDock"})
     EXPECT_FALSE(window.dock(name)->isHidden()) << name;
   snapshot("window");
+  // The input panel holds every warning in full, and the alignment choice.
+  window.dock("inputDock")->raise();
+  QTest::qWait(100);
+  for (const QString& w : window.warnings())
+    EXPECT_FALSE(window.inputPanel()->warningList()->findItems(w, Qt::MatchStartsWith).isEmpty())
+        << w.toStdString();
+  EXPECT_TRUE(window.inputPanel()->alignBox()->isVisible());
+  snapshot("input");
   window.close();
 }
 

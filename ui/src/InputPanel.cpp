@@ -160,7 +160,12 @@ void InputPanel::setWarnings(const QStringList& warnings) {
     warnings_->addItem("none");
     return;
   }
-  for (const QString& w : warnings) warnings_->addItem(w);
+  for (const QString& w : warnings) {
+    // The command line's advice, as this window takes it.
+    const QString here = w.contains("--align") ? "\n(in this window: the alignment box above)" : QString();
+    auto* item = new QListWidgetItem(w + here, warnings_);
+    item->setToolTip(w);
+  }
 }
 
 QString InputPanel::transformText() const {
