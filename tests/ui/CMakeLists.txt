@@ -28,7 +28,7 @@ add_executable(dor_ui_gl_tests
   DailyUseTest.cpp
 )
 # The window on screens of several sizes; each run starts its own Xvfb of that size.
-add_executable(dor_ui_layout_tests LayoutTest.cpp)
+add_executable(dor_ui_layout_tests TestMain.cpp LayoutTest.cpp)
 foreach(t dor_ui_tests dor_ui_gl_tests dor_ui_layout_tests)
   target_compile_options(${t} PRIVATE ${DOR_WARNINGS})
   target_compile_definitions(${t} PRIVATE

@@ -18,6 +18,7 @@
 #include <QUndoStack>
 #include <fstream>
 
+#include "TestImages.hpp"
 #include "TestUtil.hpp"
 #include "dor/core/HandDecisions.hpp"
 #include "dor/core/Pipeline.hpp"
@@ -38,29 +39,12 @@
 #endif
 
 using namespace dor::ui;
+using dor::ui::test::pixelsOf;
+using dor::ui::test::toImage;
 
 namespace {
 
 const QString kKitti = QString(DOR_SHARED_DATA) + "/kitti-odometry/sequences/00";
-
-Image toImage(const QImage& q) {
-  const QImage rgb = q.convertToFormat(QImage::Format_RGB888);
-  Image image;
-  image.width = rgb.width();
-  image.height = rgb.height();
-  image.rgb.resize(3 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
-  for (int y = 0; y < image.height; ++y)
-    std::memcpy(image.rgb.data() + 3 * static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width),
-                rgb.constScanLine(y), 3 * static_cast<std::size_t>(image.width));
-  return image;
-}
-
-long long pixelsOf(const Image& image, const Rgb& colour) {
-  long long n = 0;
-  for (int y = 0; y < image.height; ++y)
-    for (int x = 0; x < image.width; ++x) n += image.at(x, y) == colour;
-  return n;
-}
 
 // A generated four-frame sequence in KITTI layout (scans, poses, times, labels, IMU), shared by
 // the tests.

@@ -1,7 +1,7 @@
-// The window on a screen of a given size (DOR_TEST_SCREEN=WxH, default 1366x768), with fresh
-// settings: it fits the screen, every view stays usable, the selected cluster's reason is in
-// view. The test starts its own Xvfb of that size (no window manager), so it runs anywhere
-// Xvfb is installed. With DOR_UI_TEST_SNAPSHOTS=DIR it saves the screen for a person.
+// The window on a screen of a given size (DOR_TEST_SCREEN=WxH: TestMain starts an Xvfb of that
+// size, without a window manager), with fresh settings: it fits the screen, every view stays
+// usable, the selected cluster's reason is in view. With DOR_UI_TEST_SNAPSHOTS=DIR it saves the
+// screen for a person.
 #include <gtest/gtest.h>
 
 #include <QVTKOpenGLNativeWidget.h>
@@ -15,7 +15,6 @@
 #include <QScreen>
 #include <QSettings>
 #include <QSignalSpy>
-#include <QSurfaceFormat>
 #include <QTableView>
 #include <QTemporaryDir>
 
@@ -25,7 +24,6 @@
 #include "dor/ui/ClusterPanel.hpp"
 #include "dor/ui/InputPanel.hpp"
 #include "dor/ui/MainWindow.hpp"
-#include "dor/ui/PrivateDisplay.hpp"
 #include "dor/ui/ScreenFit.hpp"
 #include "dor/ui/SettingsKeys.hpp"
 #include "dor/ui/Viewport.hpp"
@@ -159,26 +157,4 @@ TEST(Layout, TheSelectedClustersReasonIsInViewWithoutScrolling) {
   EXPECT_LE(table->columnViewportPosition(column) + 60, table->viewport()->width());
   snapshot("selected");
   window.close();
-}
-
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  if (testing::GTEST_FLAG(list_tests)) return RUN_ALL_TESTS();
-  // A screen of the size asked for, whatever display there is.
-  std::unique_ptr<PrivateDisplay> display;
-  if (!findOnPath("Xvfb").empty()) {
-    const QSize size = screenSize();
-    display = PrivateDisplay::start(size.width(), size.height());
-  } else {
-    qputenv("QT_QPA_PLATFORM", "offscreen");
-  }
-  QTemporaryDir config;  // fresh settings
-  qputenv("XDG_CONFIG_HOME", config.path().toUtf8());
-  QSurfaceFormat format = QVTKOpenGLNativeWidget::defaultFormat();
-  format.setSamples(0);
-  QSurfaceFormat::setDefaultFormat(format);
-  QApplication app(argc, argv);
-  QApplication::setOrganizationName("DOR-test");
-  QApplication::setApplicationName("dor-gui-layout-test");
-  return RUN_ALL_TESTS();
 }

@@ -18,6 +18,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "TestImages.hpp"
 #include "TestPairs.hpp"
 #include "TestUtil.hpp"
 #include "dor/core/Pipeline.hpp"
@@ -32,20 +33,9 @@
 #include "dor/ui/Viewport.hpp"
 
 using namespace dor::ui;
+using dor::ui::test::toImage;
 
 namespace {
-
-Image toImage(const QImage& q) {
-  const QImage rgb = q.convertToFormat(QImage::Format_RGB888);
-  Image image;
-  image.width = rgb.width();
-  image.height = rgb.height();
-  image.rgb.resize(3 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
-  for (int y = 0; y < image.height; ++y)
-    std::memcpy(image.rgb.data() + 3 * static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width),
-                rgb.constScanLine(y), 3 * static_cast<std::size_t>(image.width));
-  return image;
-}
 
 // With DOR_UI_TEST_SNAPSHOTS=DIR the tests save what the window looks like, for a person.
 void snapshot(QWidget* window, const char* name) {

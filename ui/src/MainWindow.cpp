@@ -501,41 +501,29 @@ void MainWindow::paramChanged(const QString& key) {
 }
 
 bool MainWindow::loadPreset(const QString& path) {
-  try {
+  return attempt([&] {
     const auto p = dor::loadParamsFile(path.toStdString());
     outputFolder_ = QFileInfo(path).absolutePath();
     setParams(p);
     note("loaded parameters from " + path);
-    return true;
-  } catch (const std::exception& e) {
-    showError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 bool MainWindow::applyPreset(const QString& name) {
-  try {
+  return attempt([&] {
     // A preset sets what it names over the defaults, so presets give the same result in any order.
     setParams(dor::loadPreset(name.toStdString()));
     note("preset " + name);
-    return true;
-  } catch (const std::exception& e) {
-    showError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 bool MainWindow::savePreset(const QString& path) {
-  try {
+  return attempt([&] {
     const std::string text = dor::toJson(params()).dump(2) + "\n";
     dor::writeFileAtomically(path.toStdString(), [&](std::ostream& out) { out << text; });
     outputFolder_ = QFileInfo(path).absolutePath();
     note("saved parameters to " + path);
-    return true;
-  } catch (const std::exception& e) {
-    showError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 void MainWindow::rebuildPresetMenu() {
@@ -549,6 +537,16 @@ void MainWindow::rebuildPresetMenu() {
     connect(a, &QAction::triggered, this, [this, name] { applyPreset(name); });
   }
   if (presets.empty()) menu->addAction("(no preset folder found)")->setEnabled(false);
+}
+
+bool MainWindow::attempt(const std::function<void()>& work) {
+  try {
+    work();
+    return true;
+  } catch (const std::exception& e) {
+    showError(QString::fromStdString(e.what()));
+    return false;
+  }
 }
 
 bool MainWindow::busy() const {
@@ -641,31 +639,30 @@ int MainWindow::selectedCluster() const {
 }
 
 void MainWindow::selectCluster(int id) {
-  if (id == selectedCluster()) return;
+  if (id != selectedCluster()) select(id, true);
+}
+
+void MainWindow::select(int id, bool centre) {
   const auto shown = decisions_->shown();
   const dor::Cluster* c = shown && id >= 0 ? clusterById(*shown, id) : nullptr;
   selectedPoints_ = c ? c->indices : std::vector<int>{};
   selectedFrame_ = c ? c->frame : 0;
   clusters_->selectCluster(c ? id : -1, false);
-  views_->setHighlight(c ? id : -1, true);
+  views_->setHighlight(c ? id : -1, centre);
   updateDetails();
 }
 
 bool MainWindow::saveHandDecisions(const QString& path) {
-  try {
+  return attempt([&] {
     if (!pair_) throw std::runtime_error("open a pair first");
     decisions_->save(path.toStdString());
     outputFolder_ = QFileInfo(path).absolutePath();
     note(QString("saved %1 hand decision(s) to %2").arg(decisions_->decisions().size()).arg(path));
-    return true;
-  } catch (const std::exception& e) {
-    showError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 bool MainWindow::loadHandDecisions(const QString& path) {
-  try {
+  return attempt([&] {
     if (!pair_)
       throw std::runtime_error(path.toStdString() + ": open the pair the decisions belong to first");
     const auto file = dor::loadHandDecisionsFile(path.toStdString());
@@ -677,11 +674,7 @@ bool MainWindow::loadHandDecisions(const QString& path) {
       undo_->push(command);
     outputFolder_ = QFileInfo(path).absolutePath();
     note(QString("loaded %1 hand decision(s) from %2").arg(file.decisions.size()).arg(path));
-    return true;
-  } catch (const std::exception& e) {
-    showError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -795,14 +788,7 @@ void MainWindow::showPointInfo(const PointRef& ref) {
                 .arg((*truth)[i] & 0xFFFFu)
                 .arg(dor::isMovingClass((*truth)[i]) ? " (moving)" : "");
   // The point's cluster is selected (without moving the cameras: the user is looking there).
-  if (cluster != selectedCluster()) {
-    const dor::Cluster* c = shown && cluster >= 0 ? clusterById(*shown, cluster) : nullptr;
-    selectedPoints_ = c ? c->indices : std::vector<int>{};
-    selectedFrame_ = c ? c->frame : 0;
-    clusters_->selectCluster(cluster, false);
-    views_->setHighlight(cluster, false);
-    updateDetails();
-  }
+  if (cluster != selectedCluster()) select(cluster, false);
   views_->setMarker(ref);
   pointInfo_ = text;
   clusters_->setPointInfo(text);
@@ -859,18 +845,14 @@ bool MainWindow::exportOutputs(const QString& dir) {
     showError("Nothing to export yet: open a pair and wait for the pipeline");
     return false;
   }
-  try {
+  return attempt([&] {
     dor::writeRunOutputs(dir.toStdString(), *pair_, *shown, params());
     // The hand decisions beside the results, for dor run --overrides.
     decisions_->save((dir + "/overrides.json").toStdString());
     outputFolder_ = QFileInfo(dir).absolutePath();
     note("wrote static_a.pcd, dynamic_a.pcd, labels_a.bin, labels_b.bin, report.json, overrides.json to " +
          dir);
-    return true;
-  } catch (const std::exception& e) {
-    showError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 bool MainWindow::saveScreenshot(const QString& path, int view, QSize size) {
@@ -878,15 +860,11 @@ bool MainWindow::saveScreenshot(const QString& path, int view, QSize size) {
     showError("Nothing to save yet: open a pair first");
     return false;
   }
-  try {
+  return attempt([&] {
     writePng(views_->render(view, size), path.toStdString());
     outputFolder_ = QFileInfo(path).absolutePath();
     note("saved " + path);
-    return true;
-  } catch (const std::exception& e) {
-    showError(QString::fromStdString(e.what()));
-    return false;
-  }
+  });
 }
 
 void MainWindow::rebuildRecentMenu() {
@@ -1002,15 +980,11 @@ bool MainWindow::confirmClose() {
       const QString folder =
           QFileDialog::getExistingDirectory(this, "Save the hand decisions into a folder", outputFolder_);
       if (folder.isEmpty()) return false;
-      try {
+      return attempt([&] {
         const QStringList written = decisions_->saveUnsaved(folder);
         outputFolder_ = folder;
         note("saved " + written.join(", "));
-        return true;
-      } catch (const std::exception& e) {
-        showError(QString::fromStdString(e.what()));
-        return false;
-      }
+      });
     }
   }
   return false;

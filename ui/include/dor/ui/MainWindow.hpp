@@ -178,6 +178,10 @@ class MainWindow : public QMainWindow {
   void updateSequenceControls();
   void updateRangeControls();
   void showError(const QString& message);
+  // Runs `work`; an exception it throws becomes an error message. Returns whether it succeeded.
+  bool attempt(const std::function<void()>& work);
+  // Selects cluster `id` (-1: none) in the list, the views and the details.
+  void select(int id, bool centre);
   void note(const QString& message);
   void paramChanged(const QString& key);
   // Shows `params` in the panel and runs them (the undo commands' way in).
