@@ -18,6 +18,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "TestImages.hpp"
 #include "TestPairs.hpp"
 #include "TestUtil.hpp"
 #include "dor/core/Pipeline.hpp"
@@ -32,20 +33,9 @@
 #include "dor/ui/Viewport.hpp"
 
 using namespace dor::ui;
+using dor::ui::test::toImage;
 
 namespace {
-
-Image toImage(const QImage& q) {
-  const QImage rgb = q.convertToFormat(QImage::Format_RGB888);
-  Image image;
-  image.width = rgb.width();
-  image.height = rgb.height();
-  image.rgb.resize(3 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height));
-  for (int y = 0; y < image.height; ++y)
-    std::memcpy(image.rgb.data() + 3 * static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width),
-                rgb.constScanLine(y), 3 * static_cast<std::size_t>(image.width));
-  return image;
-}
 
 // With DOR_UI_TEST_SNAPSHOTS=DIR the tests save what the window looks like, for a person.
 void snapshot(QWidget* window, const char* name) {
@@ -155,6 +145,7 @@ TEST_F(Window, FlippingAClusterChangesTheExportAndUndoRestoresIt) {
   ASSERT_GE(id, 0);
   window_->clusterPanel()->selectCluster(id);
   EXPECT_EQ(window_->selectedCluster(), id);
+  const int undoIndex = window_->undoStack()->index();
   // Ctrl+T flips the selected cluster.
   activate();
   ASSERT_EQ(QApplication::activeWindow(), window_);
@@ -179,7 +170,7 @@ TEST_F(Window, FlippingAClusterChangesTheExportAndUndoRestoresIt) {
   QTest::keyClick(window_, Qt::Key_Z, Qt::ControlModifier);
   ASSERT_TRUE(window_->exportOutputs(dir.filePath("undone")));
   EXPECT_EQ(staticPoints(dir.filePath("undone")), staticPoints(dir.filePath("before")));
-  EXPECT_FALSE(window_->undoStack()->canUndo());
+  EXPECT_EQ(window_->undoStack()->index(), undoIndex);
 
   // A hand decision survives a re-run that keeps the clusters.
   window_->flipCluster(id);

@@ -93,3 +93,20 @@ TEST(ViewScene, AutoRangesComeFromFrameA) {
   EXPECT_LE(r.height.hi, 4.0);
   EXPECT_LT(r.height.lo, r.height.hi);
 }
+
+TEST(ViewScene, AnObjectHasOneColourInBothFrames) {
+  dor::PipelineResult result;
+  auto cluster = [](int id, int frame, int match) {
+    dor::Cluster c;
+    c.id = id;
+    c.frame = frame;
+    c.match = match;
+    return c;
+  };
+  result.clusters = {cluster(0, 0, 3), cluster(1, 0, -1), cluster(3, 1, 0), cluster(4, 1, -1)};
+  const auto ids = clusterColourIds(result);
+  EXPECT_EQ(ids.at(3), 0);  // B's cluster 3 is A's cluster 0
+  EXPECT_EQ(ids.at(0), 0);
+  EXPECT_EQ(ids.at(1), 1);
+  EXPECT_EQ(ids.at(4), 4);  // untracked: its own
+}

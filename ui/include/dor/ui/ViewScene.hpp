@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 
 #include "dor/ui/ColourMaps.hpp"
 
@@ -15,6 +16,8 @@ struct PipelineResult;
 }  // namespace dor
 
 namespace dor::ui {
+
+struct GroundTruth;
 
 // The four views of the tool.
 enum class ViewKind { A, B, Clusters, Removed };
@@ -28,6 +31,14 @@ bool viewHasColourModes(ViewKind kind);
 struct SceneData {
   const dor::FramePair* pair = nullptr;
   const dor::PipelineResult* result = nullptr;  // null until the first run
+  const GroundTruth* truth = nullptr;           // null or empty when there is none
+};
+
+// A point shown in a view, as an index into its frame's ORIGINAL input.
+struct PointRef {
+  int frame = 0;  // 0: A, 1: B
+  int index = -1;
+  bool operator==(const PointRef& o) const { return frame == o.frame && index == o.index; }
 };
 
 struct ViewStyle {
@@ -37,21 +48,21 @@ struct ViewStyle {
   double pointSize = 2;
   int fontSize = 15;          // px, legend and title
   int highlightCluster = -1;  // cluster id, -1 for none
+  PointRef marker;            // the picked point, marked in every view (index -1: none)
+  int widthPx = 0;            // the view's width: a longer title wraps (0: never)
   bool legend = true;
   bool title = true;
 };
+
+// The palette index of each cluster's colour: its id, or for a cluster of B tracked to one of
+// A, that one's, so that one object has one colour in both frames.
+std::unordered_map<int, int> clusterColourIds(const dor::PipelineResult& result);
 
 // Auto colour ranges from frame A: 2nd to 98th percentile of height and intensity.
 struct AutoRanges {
   ValueRange height, intensity;
 };
 AutoRanges autoRanges(const dor::FramePair& pair);
-
-// A point shown in a view, as an index into its frame's ORIGINAL input.
-struct PointRef {
-  int frame = 0;  // 0: A, 1: B
-  int index = -1;
-};
 
 // Builds and updates one view's props in a renderer. Knows nothing of widgets: the window and
 // the offscreen renderer draw through it.
