@@ -14,6 +14,7 @@ add_library(dor_core STATIC
   src/FastStages.cpp
   src/EgoMotion.cpp
   src/PointIndex.cpp
+  src/RangeImage.cpp
   src/ScanResolution.cpp
   src/Tracking.cpp
   src/Decision.cpp

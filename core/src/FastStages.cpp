@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
-#include <thread>
 #include <unordered_map>
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -34,34 +35,12 @@ float squaredDistance(const Xyz& a, const Xyz& b) {
   return sum;
 }
 
-// Calls work(begin, end) on blocks of [0, n) taken by every hardware thread in turn, so that
-// uneven work per item (dense and sparse parts of a scan) stays balanced.
+// Calls work(begin, end) on blocks of [0, n), spread over TBB's threads, so that uneven work per
+// item (dense and sparse parts of a scan) stays balanced.
 template <typename Work>
 void parallelBlocks(std::size_t n, std::size_t block, const Work& work) {
-  const std::size_t threads =
-      std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), (n + block - 1) / block);
-  std::atomic<std::size_t> next{0};
-  auto run = [&] {
-    for (std::size_t begin; (begin = next.fetch_add(block)) < n;) work(begin, std::min(n, begin + block));
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(run);
-  run();
-  for (auto& t : pool) t.join();
-}
-
-// std::sort, the halves of large inputs on two threads.
-template <typename T>
-void parallelSort(std::vector<T>& v) {
-  if (v.size() < 32768 || std::thread::hardware_concurrency() < 2) {
-    std::sort(v.begin(), v.end());
-    return;
-  }
-  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::thread half([&] { std::sort(v.begin(), middle); });
-  std::sort(middle, v.end());
-  half.join();
-  std::inplace_merge(v.begin(), middle, v.end());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, block),
+                    [&](const tbb::blocked_range<std::size_t>& r) { work(r.begin(), r.end()); });
 }
 
 struct Box {
@@ -117,7 +96,7 @@ class MortonTree {
             << (2 - d);
       keyed[i] = {code, static_cast<std::uint32_t>(i)};
     }
-    parallelSort(keyed);
+    tbb::parallel_sort(keyed.begin(), keyed.end());
     x.resize(n), y.resize(n), z.resize(n), order.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       order[i] = keyed[i].second;
@@ -282,10 +261,11 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
   constexpr std::size_t kLeavesPerTask = 16;
   const std::size_t width = (found + 3) / 4 * 4, stride = width + 4;
   const float *xs = tree.x.data(), *ys = tree.y.data(), *zs = tree.z.data();
-  // Offers the points [begin, end) to the list b of the query at (qx, qy, qz), all of them or
-  // those below its bound; distances first, in a loop the compiler vectorises.
+  // Offers the points [begin, end) to the list b of the query at (qx, qy, qz): while fewer than
+  // `found` have been offered (counted in `offered`) each of them, then those below the list's
+  // bound; distances first, in a loop the compiler vectorises.
   const auto scan = [&](float* b, float qx, float qy, float qz, std::uint32_t begin, std::uint32_t end,
-                        bool all) {
+                        std::size_t& offered) {
     float d2[kChunk];
     for (std::uint32_t from = begin; from < end; from += kChunk) {
       const std::uint32_t count = std::min(kChunk, end - from);
@@ -293,10 +273,11 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
         const float dx = qx - xs[from + j], dy = qy - ys[from + j], dz = qz - zs[from + j];
         d2[j] = dx * dx + dy * dy + dz * dz;
       }
-      if (all)
-        offerEach(b, width, d2, count);
-      else
-        offerBelow(b, width, found, d2, count);
+      const auto all =
+          static_cast<std::uint32_t>(std::min<std::size_t>(count, found - std::min(found, offered)));
+      offerEach(b, width, d2, all);
+      if (all < count) offerBelow(b, width, found, d2 + all, count - all);
+      offered += count;
     }
   };
   parallelBlocks(tree.leaves.size(), kLeavesPerTask, [&](std::size_t first, std::size_t last) {
@@ -336,7 +317,11 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
         const std::uint32_t i = leaf.begin + static_cast<std::uint32_t>(q);
         if (!need[i]) continue;
         float* b = &best[q * stride + 4];
-        scan(b, xs[i], ys[i], zs[i], near0, near1, true);
+        // The leaf's own points first: the nearest, so that the bound is tight early.
+        std::size_t offered = 0;
+        scan(b, xs[i], ys[i], zs[i], leaf.begin, leaf.end, offered);
+        scan(b, xs[i], ys[i], zs[i], near0, leaf.begin, offered);
+        scan(b, xs[i], ys[i], zs[i], leaf.end, near1, offered);
         reach = std::max(reach, static_cast<double>(b[found - 1]));
       }
       // Every query has its k + 1 neighbours at distance 0 already (many copies of a point):
@@ -396,7 +381,8 @@ std::vector<float> meanNeighbourDistances(const MortonTree& tree, int k, const s
             }
             continue;
           }
-          scan(b, qx, qy, qz, ranges[j].begin, ranges[j].end, false);
+          std::size_t offered = found;
+          scan(b, qx, qy, qz, ranges[j].begin, ranges[j].end, offered);
         }
         score[i] = static_cast<float>(sumOfRoots(b + 1, found - 1) / k);
       }
@@ -532,7 +518,7 @@ std::vector<Indices> extractClustersFast(const Cloud& cloud, const Indices& indi
     };
     keyed[n] = {(at(0, p.x) << shiftX) | (at(1, p.y) << shiftY) | at(2, p.z), static_cast<std::uint32_t>(n)};
   }
-  parallelSort(keyed);
+  tbb::parallel_sort(keyed.begin(), keyed.end());
 
   // Points in cell order; per cell its key, first point and bounding box.
   std::vector<Xyz> points(ids.size());

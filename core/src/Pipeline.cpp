@@ -299,35 +299,43 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   };
   auto& A = s.frames[0];
   auto& B = s.frames[1];
+  // The frames are independent up to the change stage: each stage runs on both side by side.
+  auto forBoth = [&](auto&& perFrame) {
+    tbb::parallel_invoke([&] { perFrame(A, pair.a, Eigen::Matrix4d(Eigen::Matrix4d::Identity())); },
+                         [&] { perFrame(B, pair.b, pair.b_to_a); });
+  };
 
   stage(0, [&] {
-    A.cloud = pair.a.cloud;
-    A.origin = pair.a.sensor_origin;
-    B.cloud = transformCloud(*pair.b.cloud, pair.b_to_a);
-    B.origin = (pair.b_to_a * pair.b.sensor_origin.cast<double>().homogeneous()).head<3>().cast<float>();
-    A.finite = finiteIndices(*A.cloud);
-    B.finite = finiteIndices(*B.cloud);
-    // Each sensor's sampling, from its own points in its own frame.
-    A.estimated = estimateResolution(*pair.a.cloud, A.finite, pair.a.sensor_origin);
-    B.estimated = estimateResolution(*pair.b.cloud, B.finite, pair.b.sensor_origin);
+    forBoth([&](FrameStages& f, const Frame& input, const Eigen::Matrix4d& toA) {
+      f.cloud = toA.isIdentity() ? input.cloud : transformCloud(*input.cloud, toA);
+      f.origin = (toA * input.sensor_origin.cast<double>().homogeneous()).head<3>().cast<float>();
+      f.finite = finiteIndices(*f.cloud);
+      // The sensor's sampling, from its own points in its own frame.
+      f.estimated = estimateResolution(*input.cloud, f.finite, input.sensor_origin);
+    });
     s.stats[0].points_a = A.finite.size();
     s.stats[0].points_b = B.finite.size();
   });
   stage(1, [&] {
-    for (auto* f : {&A, &B}) f->outliers = removeOutliersFast(*f->cloud, f->finite, params.outliers);
+    forBoth([&](FrameStages& f, const Frame&, const Eigen::Matrix4d&) {
+      f.outliers = removeOutliersFast(*f.cloud, f.finite, params.outliers);
+    });
     s.stats[1].points_a = A.outliers.inliers.size();
     s.stats[1].points_b = B.outliers.inliers.size();
   });
   stage(2, [&] {
-    // The up axis of each frame in A's coordinates.
-    const Eigen::Vector3f upB = (pair.b_to_a.topLeftCorner<3, 3>() * Eigen::Vector3d::UnitZ()).cast<float>();
-    A.ground = removeGround(*A.cloud, A.outliers.inliers, params.ground, Eigen::Vector3f::UnitZ());
-    B.ground = removeGround(*B.cloud, B.outliers.inliers, params.ground, upB);
+    forBoth([&](FrameStages& f, const Frame&, const Eigen::Matrix4d& toA) {
+      // The sensor's up axis in A's coordinates.
+      const Eigen::Vector3f up = (toA.topLeftCorner<3, 3>() * Eigen::Vector3d::UnitZ()).cast<float>();
+      f.ground = removeGround(*f.cloud, f.outliers.inliers, params.ground, up);
+    });
     s.stats[2].points_a = A.ground.rest.size();
     s.stats[2].points_b = B.ground.rest.size();
   });
   stage(3, [&] {
-    for (auto* f : {&A, &B}) f->clusters = extractClustersFast(*f->cloud, f->ground.rest, params.cluster);
+    forBoth([&](FrameStages& f, const Frame&, const Eigen::Matrix4d&) {
+      f.clusters = extractClustersFast(*f.cloud, f.ground.rest, params.cluster);
+    });
     s.stats[3].points_a = A.clusters.size();
     s.stats[3].points_b = B.clusters.size();
   });

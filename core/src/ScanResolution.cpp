@@ -2,12 +2,40 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace dor {
 namespace {
 
 constexpr double kDeg = M_PI / 180;
 constexpr float kMinRange = 5;  // m: nearer, the lasers' own offsets blur the beams' elevations
+
+struct Ray {
+  double elevation, azimuth;
+};
+
+// Sorts `rays` as std::sort with "by key, then by less" would (rays equal under both may come in
+// another order): a counting sort by the integer key, then small sorts within each key. The keys
+// here are floors of angles over a step, so there are few of them and each holds few rays.
+template <typename Key, typename Less>
+void sortByKey(std::vector<Ray>& rays, const Key& key, const Less& less) {
+  if (rays.empty()) return;
+  std::vector<std::int64_t> keys(rays.size());
+  for (std::size_t k = 0; k < rays.size(); ++k) keys[k] = static_cast<std::int64_t>(key(rays[k]));
+  const auto [lo, hi] = std::minmax_element(keys.begin(), keys.end());
+  const std::int64_t first = *lo;
+  std::vector<std::size_t> start(static_cast<std::size_t>(*hi - first) + 2, 0);
+  for (const std::int64_t k : keys) ++start[static_cast<std::size_t>(k - first) + 1];
+  for (std::size_t b = 1; b < start.size(); ++b) start[b] += start[b - 1];
+  std::vector<Ray> sorted(rays.size());
+  std::vector<std::size_t> next(start.begin(), start.end() - 1);
+  for (std::size_t k = 0; k < rays.size(); ++k)
+    sorted[next[static_cast<std::size_t>(keys[k] - first)]++] = rays[k];
+  for (std::size_t b = 0; b + 1 < start.size(); ++b)
+    std::sort(sorted.begin() + static_cast<std::ptrdiff_t>(start[b]),
+              sorted.begin() + static_cast<std::ptrdiff_t>(start[b + 1]), less);
+  rays.swap(sorted);
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -26,9 +54,6 @@ double ScanResolution::lineSpacingAt(double elevation) const {
 }
 
 ScanResolution estimateResolution(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin) {
-  struct Ray {
-    double elevation, azimuth;
-  };
   std::vector<Ray> rays;
   rays.reserve(indices.size());
   for (int i : indices) {
@@ -45,10 +70,8 @@ ScanResolution estimateResolution(const Cloud& cloud, const Indices& indices, co
   // offsets blur it), neighbouring points are one or more steps apart; dropouts only add larger
   // gaps, so the lower quartile of the gaps is the step.
   const double band = 0.02 * kDeg;
-  std::sort(rays.begin(), rays.end(), [&](const Ray& a, const Ray& b) {
-    const auto ba = std::floor(a.elevation / band), bb = std::floor(b.elevation / band);
-    return ba != bb ? ba < bb : a.azimuth < b.azimuth;
-  });
+  const auto bandOf = [&](const Ray& a) { return std::floor(a.elevation / band); };
+  sortByKey(rays, bandOf, [](const Ray& a, const Ray& b) { return a.azimuth < b.azimuth; });
   std::vector<double> gaps;
   for (std::size_t k = 1; k < rays.size(); ++k)
     if (std::floor(rays[k].elevation / band) == std::floor(rays[k - 1].elevation / band))
@@ -60,10 +83,9 @@ ScanResolution estimateResolution(const Cloud& cloud, const Indices& indices, co
   r.azimuth_rad = gaps[gaps.size() / 4];
 
   // Beam spacing: within one column of that width, neighbouring points are neighbouring beams.
-  std::sort(rays.begin(), rays.end(), [&](const Ray& a, const Ray& b) {
-    const auto ca = std::floor(a.azimuth / r.azimuth_rad), cb = std::floor(b.azimuth / r.azimuth_rad);
-    return ca != cb ? ca < cb : a.elevation < b.elevation;
-  });
+  const auto byElevation = [](const Ray& a, const Ray& b) { return a.elevation < b.elevation; };
+  sortByKey(
+      rays, [&](const Ray& a) { return std::floor(a.azimuth / r.azimuth_rad); }, byElevation);
   gaps.clear();
   for (std::size_t k = 1; k < rays.size(); ++k)
     if (std::floor(rays[k].azimuth / r.azimuth_rad) == std::floor(rays[k - 1].azimuth / r.azimuth_rad))
@@ -74,7 +96,7 @@ ScanResolution estimateResolution(const Cloud& cloud, const Indices& indices, co
 
   // The beam table, where the beams are sharp (each within 0.1 degrees): runs of elevations
   // without a gap of 0.04 degrees.
-  std::sort(rays.begin(), rays.end(), [](const Ray& a, const Ray& b) { return a.elevation < b.elevation; });
+  sortByKey(rays, bandOf, byElevation);
   const std::size_t minPoints = std::max<std::size_t>(50, rays.size() / 1000);
   std::size_t inBeams = 0;
   for (std::size_t begin = 0; begin < rays.size();) {

@@ -1,7 +1,5 @@
 #include "dor/core/Stages.hpp"
 
-#include "dor/core/PointIndex.hpp"
-
 #include <pcl/common/transforms.h>
 #include <pcl/filters/statistical_outlier_removal.h>
 #include <pcl/octree/octree_search.h>
@@ -11,11 +9,22 @@
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 
 namespace dor {
+
+namespace {
+
+// PCL's classes take their input by shared pointer; this one borrows the caller's cloud
+// instead of copying it (makeShared copies every point).
+Cloud::ConstPtr borrow(const Cloud& cloud) {
+  return Cloud::ConstPtr(&cloud, [](const Cloud*) {});
+}
+
+}  // namespace
 
 Cloud::Ptr transformCloud(const Cloud& cloud, const Eigen::Matrix4d& transform) {
   auto out = std::make_shared<Cloud>();
@@ -38,7 +47,7 @@ OutlierResult removeOutliers(const Cloud& cloud, const Indices& indices, const O
     return result;
   }
   pcl::StatisticalOutlierRemoval<Point> sor(true);
-  sor.setInputCloud(cloud.makeShared());
+  sor.setInputCloud(borrow(cloud));
   sor.setIndices(std::make_shared<pcl::Indices>(indices.begin(), indices.end()));
   sor.setMeanK(params.k);
   sor.setStddevMulThresh(params.stddev_mul);
@@ -55,7 +64,7 @@ GroundResult removeGround(const Cloud& cloud, const Indices& indices, const Grou
   GroundResult result;
   result.rest = indices;
   if (!params.enabled || params.max_planes == 0) return result;
-  const auto shared = cloud.makeShared();
+  const auto shared = borrow(cloud);
   pcl::SACSegmentation<Point> seg;
   seg.setOptimizeCoefficients(true);
   seg.setMethodType(pcl::SAC_RANSAC);
@@ -115,7 +124,7 @@ std::vector<Indices> extractClusters(const Cloud& cloud, const Indices& indices,
                                      const ClusterParams& params) {
   std::vector<Indices> clusters;
   if (indices.empty()) return clusters;
-  const auto shared = cloud.makeShared();
+  const auto shared = borrow(cloud);
   const auto subset = std::make_shared<pcl::Indices>(indices.begin(), indices.end());
   auto tree = std::make_shared<pcl::search::KdTree<Point>>();
   tree->setInputCloud(shared, subset);
@@ -150,7 +159,7 @@ std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, con
   std::vector<Evidence> result(query.size(), Evidence::Vacated);
   pcl::octree::OctreePointCloudSearch<Point> octree(params.octree.resolution);
   if (!referenceIndices.empty()) {
-    octree.setInputCloud(reference.makeShared(),
+    octree.setInputCloud(borrow(reference),
                          std::make_shared<pcl::Indices>(referenceIndices.begin(), referenceIndices.end()));
     octree.addPointsFromInputCloud();
   }
@@ -173,79 +182,33 @@ std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, con
   return result;
 }
 
-RangeImage::RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
-                       const ScanResolution& resolution)
-    : origin_(origin), azRes_(resolution.azimuth_rad), elRes_(resolution.elevation_rad) {
-  cols_ = static_cast<int>(std::ceil(2 * M_PI / azRes_));
-  rows_ = static_cast<int>(std::ceil(M_PI / elRes_)) + 1;
-  nearest_.assign(static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rows_), INFINITY);
-  for (int i : indices) {
-    const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
-    int row, col;
-    if (!cellOf(p, row, col)) continue;
-    float& cell = nearest_[static_cast<std::size_t>(row) * static_cast<std::size_t>(cols_) +
-                           static_cast<std::size_t>(col)];
-    cell = std::min(cell, rangeTo(p));
-  }
-}
-
-bool RangeImage::cellOf(const Eigen::Vector3f& p, int& row, int& col) const {
-  const Eigen::Vector3f d = p - origin_;
-  const float horizontal = std::hypot(d.x(), d.y());
-  if (horizontal < 1e-6f && std::abs(d.z()) < 1e-6f) return false;
-  const double azimuth = std::atan2(d.y(), d.x()) + M_PI;             // [0, 2pi]
-  const double elevation = std::atan2(d.z(), horizontal) + M_PI / 2;  // [0, pi]
-  col = static_cast<int>(azimuth / azRes_) % cols_;
-  row = std::min(static_cast<int>(elevation / elRes_), rows_ - 1);
-  return true;
-}
-
-float RangeImage::nearestAround(const Eigen::Vector3f& p, int window) const {
-  int row, col;
-  if (!cellOf(p, row, col)) return INFINITY;
-  float nearest = INFINITY;
-  for (int r = std::max(0, row - window); r <= std::min(rows_ - 1, row + window); ++r)
-    for (int dc = -window; dc <= window; ++dc) {
-      const int c = (col + dc + cols_) % cols_;
-      nearest = std::min(nearest, nearest_[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols_) +
-                                           static_cast<std::size_t>(c)]);
-    }
-  return nearest;
-}
-
 std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
                                        const Indices& referenceIndices, const ChangeParams& params,
                                        const Eigen::Vector3f& queryOrigin,
                                        const Eigen::Vector3f& referenceOrigin,
                                        const ScanResolution& referenceResolution) {
   std::vector<Evidence> result(query.size(), Evidence::Unobserved);
-  const PointIndex index(reference, referenceIndices);
+  // One image of the reference answers both questions: a counterpart within the tolerance (its
+  // cells around the direction to the point), and what the reference saw along that ray.
   const RangeImage image(reference, referenceIndices, referenceOrigin, referenceResolution);
   const auto tolerance = static_cast<float>(params.visibility.match_tolerance);
-  for (std::size_t q = 0; q < query.size(); ++q) {
-    const auto& p = cloud[static_cast<std::size_t>(query[q])];
-    if (outsideJudgedRange(p, queryOrigin, params)) {
-      result[q] = Evidence::NotJudged;
-      continue;
-    }
-    if (referenceIndices.empty()) continue;
-    if (index.nearestWithin(p.getVector3fMap(), tolerance).index >= 0) {
-      result[q] = Evidence::Matched;
-      continue;
-    }
+  const auto judge = [&](const Point& p) {
+    if (outsideJudgedRange(p, queryOrigin, params)) return Evidence::NotJudged;
+    if (referenceIndices.empty()) return Evidence::Unobserved;
+    if (image.hasPointWithin(p.getVector3fMap(), tolerance)) return Evidence::Matched;
     const float range = image.rangeTo(p.getVector3fMap());
     const float seen = image.nearestAround(p.getVector3fMap(), params.visibility.image_window);
     const float margin =
         static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range);
-    if (!std::isfinite(seen))
-      result[q] = Evidence::Unobserved;
-    else if (seen > range + margin)
-      result[q] = Evidence::Vacated;
-    else if (seen < range - margin)
-      result[q] = Evidence::Occluded;
-    else
-      result[q] = Evidence::Matched;  // the other frame's return on this ray is right here
-  }
+    if (!std::isfinite(seen)) return Evidence::Unobserved;
+    if (seen > range + margin) return Evidence::Vacated;
+    if (seen < range - margin) return Evidence::Occluded;
+    return Evidence::Matched;  // the other frame's return on this ray is right here
+  };
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, query.size(), 1024), [&](const auto& range) {
+    for (std::size_t q = range.begin(); q < range.end(); ++q)
+      result[q] = judge(cloud[static_cast<std::size_t>(query[q])]);
+  });
   return result;
 }
 

@@ -159,3 +159,48 @@ TEST(Stages, RangeImageKeepsTheNearestReturnPerCell) {
   const RangeImage shifted(c, finiteIndices(c), {-5, 0, 0}, ScanResolution{});
   EXPECT_FLOAT_EQ(shifted.nearestAround({20, 0, 0}, 0), 10.f);
 }
+
+TEST(Stages, RangeImageFindsEveryPointWithinTheDistanceAsABruteForceSearchDoes) {
+  // A scan-like shell of points around the origin, points right at the origin's side, above and
+  // below it (the poles) and across azimuth +-pi, queried near and far, at several distances.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  Cloud cloud;
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector3f d = Eigen::Vector3f(u(rng), u(rng), 0.3f * u(rng)).normalized();
+    cloud.push_back(Point{0, 0, 0, 0});
+    cloud.back().getVector3fMap() = d * (3 + 20 * (u(rng) + 1));
+  }
+  for (const Eigen::Vector3f p :
+       {Eigen::Vector3f(0.2f, 0, 0), Eigen::Vector3f(0, 0, 5), Eigen::Vector3f(0, 0, -5),
+        Eigen::Vector3f(-10, 0.01f, 0), Eigen::Vector3f(-10, -0.01f, 0)}) {
+    cloud.push_back(Point{0, 0, 0, 0});
+    cloud.back().getVector3fMap() = p;
+  }
+  const Indices all = finiteIndices(cloud);
+  ScanResolution resolution;
+  resolution.azimuth_rad = 0.5 * M_PI / 180;
+  resolution.elevation_rad = 1.0 * M_PI / 180;
+  const RangeImage image(cloud, all, {0, 0, 0}, resolution);
+  int found = 0, queries = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3f q = cloud[static_cast<std::size_t>(i)].getVector3fMap() +
+                              Eigen::Vector3f(u(rng), u(rng), u(rng)) * (i % 3 == 0 ? 2.f : 0.3f);
+    for (const float distance : {0.05f, 0.3f, 1.5f}) {
+      bool near = false;
+      for (const auto& p : cloud) {
+        const Eigen::Vector3f d = q - p.getVector3fMap();
+        near = near || d.x() * d.x() + d.y() * d.y() + d.z() * d.z() < distance * distance;
+      }
+      ASSERT_EQ(image.hasPointWithin(q, distance), near)
+          << "query " << q.transpose() << " distance " << distance;
+      found += near, ++queries;
+    }
+  }
+  for (const Eigen::Vector3f q : {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0, 0, 5.2f),
+                                  Eigen::Vector3f(0, 0, -4.9f), Eigen::Vector3f(-10, 0, 0.05f)})
+    EXPECT_TRUE(image.hasPointWithin(q, 0.3f)) << q.transpose();
+  EXPECT_GT(found, queries / 4);  // both answers were asked for
+  EXPECT_LT(found, queries * 3 / 4);
+  EXPECT_FALSE(RangeImage(cloud, {}, {0, 0, 0}, resolution).hasPointWithin({1, 0, 0}, 1));
+}

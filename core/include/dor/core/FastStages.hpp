@@ -7,7 +7,7 @@
 #include "dor/core/Stages.hpp"
 
 // Fast versions of two stages with the results of PCL's; removeOutliers and extractClusters stay
-// as the reference. Both spread their work over the hardware threads.
+// as the reference. Both spread their work over TBB's threads.
 namespace dor {
 
 // The result of removeOutliers (PCL's StatisticalOutlierRemoval): a point's score is the mean

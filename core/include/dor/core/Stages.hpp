@@ -6,6 +6,7 @@
 
 #include "dor/core/Frame.hpp"
 #include "dor/core/Params.hpp"
+#include "dor/core/RangeImage.hpp"
 #include "dor/core/ScanResolution.hpp"
 
 // The pipeline's stages as free functions. Index lists refer to points of the cloud passed in.
@@ -53,26 +54,5 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
                                        const Eigen::Vector3f& queryOrigin,
                                        const Eigen::Vector3f& referenceOrigin,
                                        const ScanResolution& referenceResolution);
-
-// A spherical range image: the nearest return per (azimuth, elevation) cell around an origin,
-// cells one azimuth step wide and one typical beam spacing high. Uniform rows, also for a sensor
-// whose beams are not: a lookup then finds nothing between sparse beams (no evidence) rather
-// than a return a degree away (wrong evidence).
-class RangeImage {
- public:
-  RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
-             const ScanResolution& resolution);
-  // Nearest return among the cells within `window` cells of the direction to `p`; +inf when
-  // none of them holds a return.
-  float nearestAround(const Eigen::Vector3f& p, int window) const;
-  float rangeTo(const Eigen::Vector3f& p) const { return (p - origin_).norm(); }
-
- private:
-  bool cellOf(const Eigen::Vector3f& p, int& row, int& col) const;
-  Eigen::Vector3f origin_;
-  double azRes_, elRes_;
-  int cols_ = 0, rows_ = 0;
-  std::vector<float> nearest_;  // per cell, +inf when empty
-};
 
 }  // namespace dor

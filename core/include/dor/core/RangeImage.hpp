@@ -1,0 +1,51 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "dor/core/Frame.hpp"
+#include "dor/core/ScanResolution.hpp"
+
+namespace dor {
+
+// A scan's points binned by their direction from the sensor: a spherical range image around an
+// origin, cells one azimuth step wide and one typical beam spacing high. Uniform rows, also for a
+// sensor whose beams are not: a lookup then finds nothing between sparse beams (no evidence)
+// rather than a return a degree away (wrong evidence).
+// The points are stored sorted by cell, row by row, so that a run of cells along a row is a run
+// of points: a neighbour query in the scan's own structure reads a few contiguous runs instead of
+// searching a tree. The change stage asks both of its questions of one image of the other frame.
+class RangeImage {
+ public:
+  RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
+             const ScanResolution& resolution);
+
+  // Nearest return among the cells within `window` cells of the direction to `p`; +inf when
+  // none of them holds a return.
+  float nearestAround(const Eigen::Vector3f& p, int window) const;
+  float rangeTo(const Eigen::Vector3f& p) const { return (p - origin_).norm(); }
+  // Whether a point of the image lies nearer than `distance` to `p` (squared distances compared
+  // in float, as PointIndex::nearestWithin decides). Exact: it reads every cell in the directions
+  // a point that near can have.
+  bool hasPointWithin(const Eigen::Vector3f& p, float distance) const;
+
+ private:
+  // The cell of the direction to `p`, row counted over the whole sphere; false at the origin.
+  bool cellOf(const Eigen::Vector3f& p, int& row, int& col) const;
+  // A stored cell by its row over the whole sphere; col == cols_ is the next row's first.
+  std::size_t cell(int row, int col) const {
+    return static_cast<std::size_t>(row - firstRow_) * static_cast<std::size_t>(cols_) +
+           static_cast<std::size_t>(col);
+  }
+
+  Eigen::Vector3f origin_;
+  double azRes_, elRes_;
+  int cols_ = 0, sphereRows_ = 0;         // over the whole sphere
+  int firstRow_ = 0, rowCount_ = 0;       // the rows stored: those holding points
+  std::vector<std::uint32_t> cellStart_;  // per stored cell, and one past the last
+  std::vector<float> nearest_;            // per stored cell, +inf when empty
+  std::vector<float> x_, y_, z_;          // the points, by cell
+};
+
+}  // namespace dor

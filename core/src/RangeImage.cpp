@@ -1,0 +1,134 @@
+#include "dor/core/RangeImage.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace dor {
+
+namespace {
+
+// rad added to the angular reach of a search: covers float rounding of the angles.
+constexpr double kAngleSlack = 1e-5;
+
+}  // namespace
+
+RangeImage::RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
+                       const ScanResolution& resolution)
+    : origin_(origin), azRes_(resolution.azimuth_rad), elRes_(resolution.elevation_rad) {
+  cols_ = static_cast<int>(std::ceil(2 * M_PI / azRes_));
+  sphereRows_ = static_cast<int>(std::ceil(M_PI / elRes_)) + 1;
+  // Each point's cell over the whole sphere (-1: at the origin), then a counting sort by cell
+  // over the rows that hold points.
+  std::vector<std::int64_t> cellOfPoint(indices.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, indices.size(), 4096), [&](const auto& range) {
+    for (std::size_t k = range.begin(); k < range.end(); ++k) {
+      int row, col;
+      cellOfPoint[k] = cellOf(cloud[static_cast<std::size_t>(indices[k])].getVector3fMap(), row, col)
+                           ? static_cast<std::int64_t>(row) * cols_ + col
+                           : -1;
+    }
+  });
+  std::int64_t first = std::numeric_limits<std::int64_t>::max(), last = -1;
+  for (const std::int64_t c : cellOfPoint)
+    if (c >= 0) first = std::min(first, c), last = std::max(last, c);
+  if (last < 0) return;
+  firstRow_ = static_cast<int>(first / cols_);
+  rowCount_ = static_cast<int>(last / cols_) - firstRow_ + 1;
+  const std::int64_t offset = static_cast<std::int64_t>(firstRow_) * cols_;
+  cellStart_.assign(static_cast<std::size_t>(rowCount_) * static_cast<std::size_t>(cols_) + 1, 0);
+  for (const std::int64_t c : cellOfPoint)
+    if (c >= 0) ++cellStart_[static_cast<std::size_t>(c - offset) + 1];
+  for (std::size_t c = 1; c < cellStart_.size(); ++c) cellStart_[c] += cellStart_[c - 1];
+  const std::size_t n = cellStart_.back();
+  x_.resize(n), y_.resize(n), z_.resize(n);
+  nearest_.assign(cellStart_.size() - 1, INFINITY);
+  std::vector<std::uint32_t> next(cellStart_.begin(), cellStart_.end() - 1);
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    if (cellOfPoint[k] < 0) continue;
+    const auto c = static_cast<std::size_t>(cellOfPoint[k] - offset);
+    const std::uint32_t slot = next[c]++;
+    const Eigen::Vector3f p = cloud[static_cast<std::size_t>(indices[k])].getVector3fMap();
+    x_[slot] = p.x(), y_[slot] = p.y(), z_[slot] = p.z();
+    nearest_[c] = std::min(nearest_[c], rangeTo(p));
+  }
+}
+
+bool RangeImage::cellOf(const Eigen::Vector3f& p, int& row, int& col) const {
+  const Eigen::Vector3f d = p - origin_;
+  const float horizontal = std::hypot(d.x(), d.y());
+  if (horizontal < 1e-6f && std::abs(d.z()) < 1e-6f) return false;
+  const double azimuth = std::atan2(d.y(), d.x()) + M_PI;             // [0, 2pi]
+  const double elevation = std::atan2(d.z(), horizontal) + M_PI / 2;  // [0, pi]
+  col = static_cast<int>(azimuth / azRes_) % cols_;
+  row = std::min(static_cast<int>(elevation / elRes_), sphereRows_ - 1);
+  return true;
+}
+
+float RangeImage::nearestAround(const Eigen::Vector3f& p, int window) const {
+  int row, col;
+  if (rowCount_ == 0 || !cellOf(p, row, col)) return INFINITY;
+  float nearest = INFINITY;
+  for (int r = std::max(firstRow_, row - window); r <= std::min(firstRow_ + rowCount_ - 1, row + window); ++r)
+    for (int dc = -window; dc <= window; ++dc)
+      nearest = std::min(nearest, nearest_[cell(r, (col + dc + cols_) % cols_)]);
+  return nearest;
+}
+
+bool RangeImage::hasPointWithin(const Eigen::Vector3f& p, float distance) const {
+  if (x_.empty()) return false;
+  const float radius2 = distance * distance;
+  const auto anyIn = [&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t i = begin; i < end; ++i) {
+      const float dx = p.x() - x_[i], dy = p.y() - y_[i], dz = p.z() - z_[i];
+      if (dx * dx + dy * dy + dz * dz < radius2) return true;
+    }
+    return false;
+  };
+  // A point within `distance` of p is seen from the origin at most asin(distance / range) away
+  // from p's direction: that many rows up and down, and, at the steepest elevation reached, the
+  // azimuths whose chord is that short.
+  const Eigen::Vector3f d = p - origin_;
+  const double range = d.norm();
+  if (!(range > distance * (1 + 1e-4))) return anyIn(0, static_cast<std::uint32_t>(x_.size()));
+  const double reach = std::asin(distance / range) + kAngleSlack;
+  const float horizontal = std::hypot(d.x(), d.y());
+  const double elevation = std::atan2(d.z(), horizontal);
+  const int rowLo =
+      std::max(firstRow_, static_cast<int>(std::floor((elevation + M_PI / 2 - reach) / elRes_)));
+  const int rowHi = std::min({firstRow_ + rowCount_ - 1, sphereRows_ - 1,
+                              static_cast<int>(std::floor((elevation + M_PI / 2 + reach) / elRes_))});
+  if (rowLo > rowHi) return false;
+  const double steepest = std::abs(elevation) + reach;
+  double halfWidth = M_PI;
+  if (steepest < M_PI / 2) {
+    const double s = std::sin(reach / 2) / std::cos(steepest);
+    if (s < 1) halfWidth = 2 * std::asin(s) + kAngleSlack;
+  }
+  int colLo = 0, count = cols_;
+  if (halfWidth < M_PI) {
+    const double azimuth = std::atan2(d.y(), d.x()) + M_PI;
+    // One column more on each side: the last column is narrower than azRes_, so an azimuth past
+    // 2pi or below 0 lands up to one column off when wrapped.
+    const int lo = static_cast<int>(std::floor((azimuth - halfWidth) / azRes_)) - 1;
+    count = std::min(cols_, static_cast<int>(std::floor((azimuth + halfWidth) / azRes_)) + 1 - lo + 1);
+    colLo = (lo % cols_ + cols_) % cols_;
+  }
+  const auto rowHas = [&](int r) {
+    const int end = colLo + count;
+    if (end <= cols_) return anyIn(cellStart_[cell(r, colLo)], cellStart_[cell(r, end)]);
+    return anyIn(cellStart_[cell(r, colLo)], cellStart_[cell(r, cols_)]) ||
+           anyIn(cellStart_[cell(r, 0)], cellStart_[cell(r, end - cols_)]);
+  };
+  // The row of p first: a matched point is most often found there.
+  const int centre = std::clamp(static_cast<int>((elevation + M_PI / 2) / elRes_), rowLo, rowHi);
+  for (int offset = 0; centre - offset >= rowLo || centre + offset <= rowHi; ++offset) {
+    if (centre - offset >= rowLo && rowHas(centre - offset)) return true;
+    if (offset > 0 && centre + offset <= rowHi && rowHas(centre + offset)) return true;
+  }
+  return false;
+}
+
+}  // namespace dor
