@@ -36,6 +36,23 @@ endif()
 # Our own targets get warnings; third-party headers are included as SYSTEM.
 set(DOR_WARNINGS -Wall -Wextra)
 
+# Build speed: the heavy third-party headers most files include (PCL's point types alone take
+# seconds per file), compiled once per target. Off under a compiler launcher such as ccache, which
+# caches whole files but leaves the ones using a precompiled header uncached.
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  set(DOR_PRECOMPILED_HEADERS_DEFAULT OFF)
+else()
+  set(DOR_PRECOMPILED_HEADERS_DEFAULT ON)
+endif()
+option(DOR_PRECOMPILED_HEADERS "Precompile the third-party headers most files include"
+  ${DOR_PRECOMPILED_HEADERS_DEFAULT})
+function(dor_precompile_headers target)
+  if(DOR_PRECOMPILED_HEADERS AND TARGET ${target})
+    target_precompile_headers(${target} PRIVATE <algorithm> <functional> <memory> <string> <vector>
+      <Eigen/Core> <Eigen/Geometry> <pcl/point_cloud.h> <pcl/point_types.h> ${ARGN})
+  endif()
+endfunction()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search octree filters sample_consensus segmentation)
 # Debian's PCLConfig appends all of VTK to PCL_LIBRARIES, and the targets of pcl_io and
@@ -74,3 +91,12 @@ endif()
 if(DOR_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# The targets with many files; each adds the heavy headers of its own.
+dor_precompile_headers(dor_core <nlohmann/json.hpp> <tbb/parallel_for.h> <pcl/common/transforms.h>)
+dor_precompile_headers(dor_sim)
+dor_precompile_headers(dor_ui)
+dor_precompile_headers(dor <CLI/CLI.hpp> <nlohmann/json.hpp>)
+foreach(tests dor_core_tests dor_sim_tests dor_ui_tests dor_ui_gl_tests dor_cli_tests)
+  dor_precompile_headers(${tests} <gtest/gtest.h>)
+endforeach()

@@ -11,10 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "dor/core/Decision.hpp"
 #include "dor/core/FastStages.hpp"
 #include "dor/core/Growth.hpp"
+#include "dor/core/RangeImage.hpp"
 #include "dor/core/ScanResolution.hpp"
 #include "dor/core/Stages.hpp"
 #include "dor/core/Tracking.hpp"
@@ -91,8 +93,10 @@ struct FrameStages {
   Cloud::Ptr judged;
   Eigen::Vector3f judgedOrigin = Eigen::Vector3f::Zero();
   std::vector<Eigen::Vector4f> judgedPlanes;
-  ScanResolution resolution;         // what the change stage used (estimate or parameters)
-  std::vector<Evidence> evidence;    // per point of `ground.rest`, by position
+  ScanResolution resolution;                // what the change stage used (estimate or parameters)
+  std::shared_ptr<const RangeImage> image;  // of `judged`'s inliers: what the other frame is judged against
+  std::vector<char> matched;       // per point of `ground.rest`: the other frame has one within the tolerance
+  std::vector<Evidence> evidence;  // per point of `ground.rest`, by position
   std::vector<ClusterTrack> tracks;  // per cluster
 };
 
@@ -101,6 +105,9 @@ struct IncrementalPipeline::State {
   std::array<FrameStages, 2> frames;
   std::optional<PipelineParams> done;  // parameters the cached stages were computed with
   int validStages = 0;                 // stages [0, validStages) are cached
+  // The change parameters the change stage's images, matches and tracks were computed with;
+  // unset when the stages before changed or the change stage did not finish.
+  std::optional<ChangeParams> changeDone;
   std::vector<StageStats> stats = std::vector<StageStats>(kStages.size());
   std::vector<std::string> recomputed;
   Eigen::Matrix4d correction = Eigen::Matrix4d::Identity();  // of B, found by the change stage
@@ -143,6 +150,17 @@ int firstChangedStage(const PipelineParams& before, const PipelineParams& after)
   if (a["change"] != b["change"]) return 4;
   if (a != b) return 5;
   return static_cast<int>(IncrementalPipeline::kStages.size());
+}
+
+// The change parameters the change stage's images, matches, tracks and correction depend on:
+// all but the margins of the visibility test (and the octree mode's, which is judged anew).
+nlohmann::json matchingKeys(const ChangeParams& c) {
+  PipelineParams p;
+  p.change = c;
+  nlohmann::json keys = toJson(p)["change"];
+  keys.erase("octree");
+  for (const char* key : {"margin", "margin_per_m", "image_window"}) keys["visibility"].erase(key);
+  return keys;
 }
 
 template <typename F>
@@ -339,9 +357,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     s.stats[3].points_a = A.clusters.size();
     s.stats[3].points_b = B.clusters.size();
   });
-  stage(4, [&] {
-    // Each frame's non-ground points against everything the other frame saw (ground included).
-    const ChangeParams& c = params.change;
+  // The change stage in full: each frame judged against the other and its clusters tracked into
+  // it; when the static background moved as a whole, everything again through the corrected
+  // transform.
+  auto judgeChanges = [&](const ChangeParams& c) {
     const double maxShift = c.tracking.max_speed * gapSeconds(pair, c);
     for (auto* f : {&A, &B}) {
       f->resolution = resolutionFor(f->estimated, c.visibility);
@@ -349,18 +368,26 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       f->judgedOrigin = f->origin;
       f->judgedPlanes = f->ground.planes;
     }
+    auto imageOf = [&](const FrameStages& f) {
+      return std::make_shared<const RangeImage>(*f.judged, f.outliers.inliers, f.judgedOrigin, f.resolution);
+    };
     // Each frame against the other: the two halves touch disjoint outputs, so they run side by side.
     auto judge = [&](FrameStages& self, const FrameStages& other) {
-      self.evidence = c.visibility.enabled ? visibilityChange(*self.judged, self.ground.rest, *other.judged,
-                                                              other.outliers.inliers, c, self.judgedOrigin,
-                                                              other.judgedOrigin, other.resolution)
-                                           : octreeChange(*self.judged, self.ground.rest, *other.judged,
-                                                          other.outliers.inliers, c, self.judgedOrigin);
+      if (c.visibility.enabled) {
+        self.matched = matchedPoints(*self.judged, self.ground.rest, *other.image, c, self.judgedOrigin);
+        self.evidence = visibilityEvidence(*self.judged, self.ground.rest, self.matched, *other.image, c,
+                                           self.judgedOrigin);
+      } else {
+        self.evidence = octreeChange(*self.judged, self.ground.rest, *other.judged, other.outliers.inliers, c,
+                                     self.judgedOrigin);
+      }
       self.tracks =
           trackClusters({*self.judged, self.clusters, self.judgedOrigin, self.resolution},
                         {*other.judged, other.clusters, other.judgedOrigin, other.resolution}, maxShift, c);
     };
     auto judgeBoth = [&] { tbb::parallel_invoke([&] { judge(A, B); }, [&] { judge(B, A); }); };
+    if (c.visibility.enabled)
+      tbb::parallel_invoke([&] { A.image = imageOf(A); }, [&] { B.image = imageOf(B); });
     judgeBoth();
     s.correction = Eigen::Matrix4d::Identity();
     // The static background moved as a whole: the B-to-A transform was off. Judged again through
@@ -382,9 +409,28 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           plane =
               Eigen::Vector4f(normal.x(), normal.y(), normal.z(), plane[3] - normal.dot(f.block<3, 1>(0, 3)));
         }
+        B.image = imageOf(B);  // A's stands: A did not move
         judgeBoth();
       }
     }
+  };
+
+  if (start < 4) s.changeDone.reset();
+  stage(4, [&] {
+    // Each frame's non-ground points against everything the other frame saw (ground included).
+    const ChangeParams& c = params.change;
+    const std::optional<ChangeParams> before = std::exchange(s.changeDone, std::nullopt);
+    if (before && c.visibility.enabled && matchingKeys(*before) == matchingKeys(c)) {
+      // Only a margin changed: the images, matches, tracks and correction stand.
+      forBoth([&](FrameStages& self, const Frame&, const Eigen::Matrix4d&) {
+        const FrameStages& other = &self == &A ? B : A;
+        self.evidence = visibilityEvidence(*self.judged, self.ground.rest, self.matched, *other.image, c,
+                                           self.judgedOrigin);
+      });
+    } else {
+      judgeChanges(c);
+    }
+    s.changeDone = c;
     auto vacated = [](const std::vector<Evidence>& e) {
       return static_cast<std::size_t>(std::count(e.begin(), e.end(), Evidence::Vacated));
     };

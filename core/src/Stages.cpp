@@ -182,22 +182,30 @@ std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, con
   return result;
 }
 
-std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
-                                       const Indices& referenceIndices, const ChangeParams& params,
-                                       const Eigen::Vector3f& queryOrigin,
-                                       const Eigen::Vector3f& referenceOrigin,
-                                       const ScanResolution& referenceResolution) {
-  std::vector<Evidence> result(query.size(), Evidence::Unobserved);
-  // One image of the reference answers both questions: a counterpart within the tolerance (its
-  // cells around the direction to the point), and what the reference saw along that ray.
-  const RangeImage image(reference, referenceIndices, referenceOrigin, referenceResolution);
+std::vector<char> matchedPoints(const Cloud& cloud, const Indices& query, const RangeImage& reference,
+                                const ChangeParams& params, const Eigen::Vector3f& queryOrigin) {
+  std::vector<char> matched(query.size(), 0);
   const auto tolerance = static_cast<float>(params.visibility.match_tolerance);
-  const auto judge = [&](const Point& p) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, query.size(), 1024), [&](const auto& range) {
+    for (std::size_t q = range.begin(); q < range.end(); ++q) {
+      const auto& p = cloud[static_cast<std::size_t>(query[q])];
+      matched[q] = !outsideJudgedRange(p, queryOrigin, params) &&
+                   reference.hasPointWithin(p.getVector3fMap(), tolerance);
+    }
+  });
+  return matched;
+}
+
+std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& query,
+                                         const std::vector<char>& matched, const RangeImage& reference,
+                                         const ChangeParams& params, const Eigen::Vector3f& queryOrigin) {
+  std::vector<Evidence> result(query.size());
+  const auto judge = [&](std::size_t q) {
+    const auto& p = cloud[static_cast<std::size_t>(query[q])];
     if (outsideJudgedRange(p, queryOrigin, params)) return Evidence::NotJudged;
-    if (referenceIndices.empty()) return Evidence::Unobserved;
-    if (image.hasPointWithin(p.getVector3fMap(), tolerance)) return Evidence::Matched;
-    const float range = image.rangeTo(p.getVector3fMap());
-    const float seen = image.nearestAround(p.getVector3fMap(), params.visibility.image_window);
+    if (matched[q]) return Evidence::Matched;
+    const float range = reference.rangeTo(p.getVector3fMap());
+    const float seen = reference.nearestAround(p.getVector3fMap(), params.visibility.image_window);
     const float margin =
         static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range);
     if (!std::isfinite(seen)) return Evidence::Unobserved;
@@ -206,10 +214,21 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
     return Evidence::Matched;  // the other frame's return on this ray is right here
   };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, query.size(), 1024), [&](const auto& range) {
-    for (std::size_t q = range.begin(); q < range.end(); ++q)
-      result[q] = judge(cloud[static_cast<std::size_t>(query[q])]);
+    for (std::size_t q = range.begin(); q < range.end(); ++q) result[q] = judge(q);
   });
   return result;
+}
+
+std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
+                                       const Indices& referenceIndices, const ChangeParams& params,
+                                       const Eigen::Vector3f& queryOrigin,
+                                       const Eigen::Vector3f& referenceOrigin,
+                                       const ScanResolution& referenceResolution) {
+  // One image of the reference answers both questions: a counterpart within the tolerance (its
+  // cells around the direction to the point), and what the reference saw along that ray.
+  const RangeImage image(reference, referenceIndices, referenceOrigin, referenceResolution);
+  const auto matched = matchedPoints(cloud, query, image, params, queryOrigin);
+  return visibilityEvidence(cloud, query, matched, image, params, queryOrigin);
 }
 
 }  // namespace dor

@@ -12,6 +12,7 @@
 #include "dor/core/Evaluation.hpp"
 #include "dor/core/Inputs.hpp"
 #include "dor/core/Pipeline.hpp"
+#include "dor/sim/Sequence.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/Report.hpp"
 #include "dor/core/Stages.hpp"
@@ -140,6 +141,40 @@ TEST(Pipeline, IncrementalRunRecomputesOnlyDownstreamStages) {
   const auto again = pipeline.run(p);
   EXPECT_EQ(again.a.labels, fresh.a.labels);
   EXPECT_EQ(again.b.labels, fresh.b.labels);
+}
+
+// A margin of the visibility test changed: the change stage keeps its images, matches and tracks
+// and judges anew only what was unmatched; the result is a fresh run's. Also on a pair whose
+// transform is off by 40 cm, where B is judged through the corrected one.
+TEST(Pipeline, AMarginChangeGivesAFreshRunsResult) {
+  sim::SceneConfig config;
+  config.lidar.points_scale = 0.25;
+  const auto sequence = sim::generateSequence(config);
+  for (const bool offset : {false, true}) {
+    FramePair pair;
+    pair.a = sequence.frames[0].frame;
+    pair.b = sequence.frames[1].frame;
+    pair.b_to_a = sequence.transformBToA(0, 1);
+    if (offset) pair.b_to_a(0, 3) += 0.4;
+    IncrementalPipeline pipeline(std::make_shared<const FramePair>(pair));
+    PipelineParams p;
+    EXPECT_EQ(!pipeline.run(p).transform_correction.isIdentity(), offset);
+    for (const double margin : {0.05, 1.0, 0.3}) {
+      p.change.visibility.margin = margin;
+      const auto again = pipeline.run(p);
+      EXPECT_EQ(pipeline.lastRecomputed(), (std::vector<std::string>{"change", "decision"}));
+      const auto fresh = runPipeline(pair, p);
+      EXPECT_EQ(again.a.labels, fresh.a.labels) << "margin " << margin;
+      EXPECT_EQ(again.b.labels, fresh.b.labels) << "margin " << margin;
+      EXPECT_TRUE(again.transform_correction.isApprox(fresh.transform_correction));
+      ASSERT_EQ(again.clusters.size(), fresh.clusters.size());
+      for (std::size_t k = 0; k < fresh.clusters.size(); ++k) {
+        EXPECT_EQ(again.clusters[k].vacated, fresh.clusters[k].vacated) << "margin " << margin;
+        EXPECT_EQ(again.clusters[k].observed, fresh.clusters[k].observed) << "margin " << margin;
+        EXPECT_EQ(again.clusters[k].occluded, fresh.clusters[k].occluded) << "margin " << margin;
+      }
+    }
+  }
 }
 
 TEST(Pipeline, CancelStopsBetweenStages) {

@@ -171,7 +171,7 @@ TEST(Stages, RangeImageFindsEveryPointWithinTheDistanceAsABruteForceSearchDoes) 
     cloud.push_back(Point{0, 0, 0, 0});
     cloud.back().getVector3fMap() = d * (3 + 20 * (u(rng) + 1));
   }
-  for (const Eigen::Vector3f p :
+  for (const Eigen::Vector3f& p :
        {Eigen::Vector3f(0.2f, 0, 0), Eigen::Vector3f(0, 0, 5), Eigen::Vector3f(0, 0, -5),
         Eigen::Vector3f(-10, 0.01f, 0), Eigen::Vector3f(-10, -0.01f, 0)}) {
     cloud.push_back(Point{0, 0, 0, 0});
@@ -197,7 +197,7 @@ TEST(Stages, RangeImageFindsEveryPointWithinTheDistanceAsABruteForceSearchDoes) 
       found += near, ++queries;
     }
   }
-  for (const Eigen::Vector3f q : {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0, 0, 5.2f),
+  for (const Eigen::Vector3f& q : {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0, 0, 5.2f),
                                   Eigen::Vector3f(0, 0, -4.9f), Eigen::Vector3f(-10, 0, 0.05f)})
     EXPECT_TRUE(image.hasPointWithin(q, 0.3f)) << q.transpose();
   EXPECT_GT(found, queries / 4);  // both answers were asked for

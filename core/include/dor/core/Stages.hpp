@@ -54,5 +54,13 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
                                        const Eigen::Vector3f& queryOrigin,
                                        const Eigen::Vector3f& referenceOrigin,
                                        const ScanResolution& referenceResolution);
+// Its two steps, for callers that keep the reference's image and the first step's answers while
+// only the margins change: which query points in the judged range have a reference point within
+// the match tolerance, then the evidence of each from those answers and the image.
+std::vector<char> matchedPoints(const Cloud& cloud, const Indices& query, const RangeImage& reference,
+                                const ChangeParams& params, const Eigen::Vector3f& queryOrigin);
+std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& query,
+                                         const std::vector<char>& matched, const RangeImage& reference,
+                                         const ChangeParams& params, const Eigen::Vector3f& queryOrigin);
 
 }  // namespace dor
