@@ -4,7 +4,9 @@
 // warm-up, its ratio to DOR's default, the process's CPU time, peak resident memory and SA / DA
 // on frame A. Writes a Markdown table (stdout, or --out FILE); asserts nothing.
 //   dor_compare_bench [--runs N] [--out FILE] [--data DIR] [--inputs kitti,demo,30k,120k,500k,2m]
-//                     [--methods dor,dor-paper,pcl,open3d]
+//                     [--methods dor,dor-paper,pcl,open3d] [--budget SECONDS]
+// --budget (default 600) caps the time of one method's runs on one input: a method whose warm-up
+// shows that `runs` runs would take longer runs fewer times (at least once), said in the table.
 #include <malloc.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
@@ -80,11 +82,16 @@ struct Figures {
   bool scored = false;
 };
 
-Figures measure(const Method& method, const Input& input, int runs) {
+// `runs` runs after a warm-up; fewer (at least one) where that many would take longer than
+// `budget` seconds, as the references do on the largest pairs.
+Figures measure(const Method& method, const Input& input, int runs, double budget) {
   Figures f;
   f.method = method.name;
   resetPeak();
+  const auto start = std::chrono::steady_clock::now();
   MethodResult last = method.run(input.pair);  // warm-up
+  const double warmup = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  runs = std::clamp(static_cast<int>(budget / warmup), 1, runs);
   for (const auto& s : last.stages) f.stageNames.push_back(s.name);
   f.stageMs.resize(f.stageNames.size());
   for (int r = 0; r < runs; ++r) {
@@ -135,7 +142,9 @@ void table(std::ostream& out, const Input& input, const std::vector<Figures>& al
     if (f.method == "DOR default") dor = median(f.total);
   for (const auto& f : all) {
     const double total = median(f.total);
-    out << "| " << f.method << " | " << ms(total) << " ("
+    const std::string fewer =
+        static_cast<int>(f.total.size()) < runs ? " (" + std::to_string(f.total.size()) + " runs)" : "";
+    out << "| " << f.method << fewer << " | " << ms(total) << " ("
         << ms(*std::min_element(f.total.begin(), f.total.end())) << "–"
         << ms(*std::max_element(f.total.begin(), f.total.end())) << ") | "
         << (dor > 0 ? fixed(total / dor, total / dor < 10 ? 2 : 1) : "–") << " | " << ms(median(f.cpu))
@@ -144,7 +153,10 @@ void table(std::ostream& out, const Input& input, const std::vector<Figures>& al
     out << " " << fixed(f.peakMb, 0) << " | "
         << (f.scored ? fixed(f.score.sa, 2) + " / " + fixed(f.score.da, 2) : std::string("–")) << " |\n";
   }
-  out << "\n" << runs << " runs after a warm-up; × DOR default: the median total over DOR default's.\n";
+  out << "\n"
+      << runs
+      << " runs after a warm-up (fewer where noted); × DOR default: the median total over DOR "
+         "default's.\n";
 }
 
 Input generated(const std::string& name, std::uint32_t seed, double scale) {
@@ -170,6 +182,7 @@ bool wanted(const std::string& list, const std::string& key) {
 
 int main(int argc, char** argv) {
   int runs = 5;
+  double budget = 600;
   std::string outPath, data = DOR_SHARED_DATA, inputs = "kitti,demo,30k,120k,500k,2m",
                        methodKeys = "dor,dor-paper,pcl,open3d";
   for (int i = 1; i < argc; ++i) {
@@ -185,9 +198,11 @@ int main(int argc, char** argv) {
       inputs = argv[++i];
     else if (arg == "--methods" && hasValue)
       methodKeys = argv[++i];
+    else if (arg == "--budget" && hasValue)
+      budget = std::atof(argv[++i]);
     else {
       std::cerr << "usage: dor_compare_bench [--runs N] [--out FILE] [--data DIR] [--inputs "
-                   "kitti,demo,30k,120k,500k,2m] [--methods dor,dor-paper,pcl,open3d]\n";
+                   "kitti,demo,30k,120k,500k,2m] [--methods dor,dor-paper,pcl,open3d] [--budget SECONDS]\n";
       return 2;
     }
   }
@@ -247,7 +262,7 @@ int main(int argc, char** argv) {
     for (const Method& m : methods) {
       if (!wanted(methodKeys, m.key)) continue;
       std::cerr << "dor_compare_bench: " << input.name << ": " << m.name << "\n";
-      all.push_back(measure(m, input, runs));
+      all.push_back(measure(m, input, runs, budget));
     }
     if (all.empty()) continue;
     std::ostringstream part;

@@ -16,6 +16,10 @@ namespace {
 // considers); one past this budget is among many copies of a point.
 constexpr int kBudget = 256;
 
+// Up to this many points (a small cluster registered onto its partner) a linear search beats
+// building a tree and searching it.
+constexpr std::size_t kLinearSearch = 64;
+
 // Keeps only the nearest point, and starts with the bound as its radius so the search prunes
 // everything farther from the start. A point at distance 0 ends the search, as nothing can beat
 // it. Past the budget, a search either gives up (to be redone on the tree without copies) or, on
@@ -56,7 +60,7 @@ PointIndex::PointIndex(const Cloud& cloud, const Indices& indices) {
   points_.ids = indices;
   points_.xyz.reserve(indices.size());
   for (int i : indices) points_.xyz.push_back(cloud[static_cast<std::size_t>(i)].getVector3fMap());
-  tree_ = std::make_unique<Tree>(points_);
+  if (points_.xyz.size() > kLinearSearch) tree_ = std::make_unique<Tree>(points_);
 }
 
 PointIndex::~PointIndex() = default;
@@ -85,6 +89,20 @@ const PointIndex::Tree& PointIndex::uniqueTree() const {
 PointIndex::Neighbour PointIndex::nearestWithin(const Eigen::Vector3f& p, float maxDistance) const {
   if (empty()) return {};
   const float radius2 = maxDistance * maxDistance;
+  if (!tree_) {
+    // The first of the nearest, nearer than maxDistance, as the tree's search decides.
+    float best = radius2;
+    int found = -1;
+    for (std::size_t n = 0; n < points_.xyz.size(); ++n) {
+      const Eigen::Vector3f& q = points_.xyz[n];
+      const float dx = p.x() - q.x(), dy = p.y() - q.y(), dz = p.z() - q.z();
+      const float d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 < best) best = d2, found = static_cast<int>(n);
+    }
+    if (found < 0) return {};
+    return {points_.ids[static_cast<std::size_t>(found)],
+            (points_.xyz[static_cast<std::size_t>(found)] - p).squaredNorm()};
+  }
   NearestWithin result(radius2, true);
   const Points* points = &points_;
   // Once copies showed, every search goes to the tree without them.

@@ -12,7 +12,8 @@ namespace dor {
 
 // Nearest-neighbour search over a subset of a cloud. The change stage asks it for one neighbour
 // within a bound hundreds of thousands of times, where pcl::search::KdTree's per-query overhead
-// dominated; this is a plain k-d tree over a packed copy of the points.
+// dominated; this is a plain k-d tree over a packed copy of the points (a linear search for a
+// few dozen points, a small cluster, where building a tree costs more than it saves).
 // Many copies of one point would make a search near them visit every copy (a tie with each);
 // the first search that takes far longer than any ordinary one builds a second tree holding each
 // point once, and that search and all later ones use it.
