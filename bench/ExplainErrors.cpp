@@ -1,7 +1,8 @@
 // Which clusters a run got wrong against ground truth, and why it decided so: for tuning the
 // decision. Prints; asserts nothing.
 //   dor_explain SEQ_DIR I J        a KITTI-style sequence with labels/ for scan I
-//   dor_explain --demo SEED GAP    the generated street (straight), frames 0 and 1
+//   dor_explain --demo SEED GAP [curve]   the generated street (straight or curved), frames 0 and 1
+//   dor_explain --scenario SENSOR CASE SEED GAP [KEY=VALUE...]   a cell of `dor matrix`
 #include <cstdio>
 #include <map>
 #include <string>
@@ -9,21 +10,40 @@
 #include "dor/core/Evaluation.hpp"
 #include "dor/core/Inputs.hpp"
 #include "dor/core/Kitti.hpp"
+#include "dor/core/Params.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/sim/Scenarios.hpp"
 #include "dor/sim/Sequence.hpp"
+#include "dor/sim/SensorProfile.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: dor_explain SEQ_DIR I J | --demo SEED GAP\n");
+    std::fprintf(stderr, "usage: dor_explain SEQ_DIR I J | --demo SEED GAP | --scenario SENSOR CASE SEED GAP "
+                         "[KEY=VALUE...]\n");
     return 2;
   }
   dor::FramePair pair;
   std::vector<std::uint32_t> truth;
-  if (std::string(argv[1]) == "--demo") {
+  dor::PipelineParams params;
+  if (std::string(argv[1]) == "--scenario" && argc >= 6) {
+    const double gap = std::stod(argv[5]);
+    const auto seq = dor::sim::generateScenario(argv[3], static_cast<std::uint32_t>(std::stoul(argv[4])),
+                                                dor::sim::sensorProfile(argv[2]), {0.0, gap});
+    pair.a = seq.frames[0].frame;
+    pair.b = seq.frames[1].frame;
+    pair.b_to_a = seq.transformBToA(0, 1);
+    truth = seq.frames[0].labels;
+    for (int k = 6; k < argc; ++k) {
+      const std::string set = argv[k];
+      const auto eq = set.find('=');
+      dor::setParam(params, set.substr(0, eq), std::stod(set.substr(eq + 1)));
+    }
+  } else if (std::string(argv[1]) == "--demo") {
     dor::sim::SceneConfig config;
     config.seed = static_cast<std::uint32_t>(std::stoul(argv[2]));
     config.gap = std::stod(argv[3]);
+    if (argc > 4 && std::string(argv[4]) == "curve") config.motion = dor::sim::SceneConfig::Motion::Curve;
     const auto seq = dor::sim::generateSequence(config);
     pair.a = seq.frames[0].frame;
     pair.b = seq.frames[1].frame;
@@ -37,7 +57,7 @@ int main(int argc, char** argv) {
     pair = dor::loadFramePair(spec);
     truth = dor::readSemanticKittiLabels(*dor::openKittiSequence(argv[1]).labelPath(spec.index_a));
   }
-  const auto result = dor::runPipeline(pair, dor::PipelineParams{});
+  const auto result = dor::runPipeline(pair, params);
   const auto eval = dor::evaluate(result.a.labels, truth, pair.a.cloud.get());
   std::printf("SA %.2f DA %.2f IoU %.2f objects %d/%d\n", eval.sa, eval.da, eval.iou, eval.objects_correct,
               eval.objects);

@@ -43,6 +43,7 @@ void visitParams(Params& p, Visitor&& v) {
   v("cluster", "tolerance", p.cluster.tolerance, 0.01, 10, "m");
   v("cluster", "min_size", p.cluster.min_size, 1, 1e7, "points");
   v("cluster", "max_size", p.cluster.max_size, 1, 1e7, "points");
+  v("cluster", "split_tolerance", p.cluster.split_tolerance, 0, 10, "m");
   v("change", "min_range", p.change.min_range, 0, 100, "m");
   v("change", "max_range", p.change.max_range, 0, 1000, "m");
   v("change.octree", "resolution", p.change.octree.resolution, 0.01, 10, "m");
@@ -150,6 +151,10 @@ std::vector<std::string> PipelineParams::validate() const {
     problems.push_back("cluster.max_size (" + std::to_string(cluster.max_size) +
                        ") is smaller than cluster.min_size (" + std::to_string(cluster.min_size) + ")");
   }
+  if (cluster.split_tolerance >= cluster.tolerance)
+    problems.push_back("cluster.split_tolerance (" + formatNumber(cluster.split_tolerance) +
+                       " m) must be below cluster.tolerance (" + formatNumber(cluster.tolerance) +
+                       " m), or 0 for no split");
   return problems;
 }
 

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -15,6 +16,7 @@
 #include "dor/core/Decision.hpp"
 #include "dor/core/FastStages.hpp"
 #include "dor/core/Growth.hpp"
+#include "dor/core/PointIndex.hpp"
 #include "dor/core/ScanResolution.hpp"
 #include "dor/core/Stages.hpp"
 #include "dor/core/Tracking.hpp"
@@ -94,6 +96,16 @@ struct FrameStages {
   ScanResolution resolution;         // what the change stage used (estimate or parameters)
   std::vector<Evidence> evidence;    // per point of `ground.rest`, by position
   std::vector<ClusterTrack> tracks;  // per cluster
+  // The clusters cut at cluster.split_tolerance (none when it is 0), and their tracks.
+  std::vector<Indices> parts;
+  std::vector<ClusterTrack> partTracks;
+};
+
+// One frame's clusters at one scale (whole clusters or their parts) with their tracks.
+struct ClusterSet {
+  const FrameStages& frame;
+  const std::vector<Indices>& clusters;
+  const std::vector<ClusterTrack>& tracks;
 };
 
 struct IncrementalPipeline::State {
@@ -167,13 +179,13 @@ std::vector<Evidence> evidencePerPoint(const FrameStages& fs, std::size_t points
 }
 
 // Cluster k's points, extent and evidence counts.
-Cluster describeCluster(const FrameStages& fs, std::size_t k, const std::vector<Evidence>& evidenceOf) {
+Cluster describeCluster(const ClusterSet& set, std::size_t k, const std::vector<Evidence>& evidenceOf) {
   Cluster c;
-  c.indices = fs.clusters[k];
+  c.indices = set.clusters[k];
   c.min = Eigen::Vector3f::Constant(INFINITY);
   c.max = Eigen::Vector3f::Constant(-INFINITY);
   for (int i : c.indices) {
-    const Eigen::Vector3f p = (*fs.judged)[static_cast<std::size_t>(i)].getVector3fMap();
+    const Eigen::Vector3f p = (*set.frame.judged)[static_cast<std::size_t>(i)].getVector3fMap();
     c.centroid += p;
     c.min = c.min.cwiseMin(p);
     c.max = c.max.cwiseMax(p);
@@ -208,7 +220,7 @@ std::vector<Evidence> membersEvidence(const Indices& members, const std::vector<
 }
 
 // What the decision weighs for cluster k of `fs`.
-ClusterEvidence gatherEvidence(const Cluster& c, const FrameStages& fs, const FrameStages& other, bool fromA,
+ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const ClusterSet& other, bool fromA,
                                std::size_t k, const std::vector<Evidence>& evidenceOf,
                                const std::vector<Evidence>& otherEvidenceOf,
                                const BackgroundMotion& background, double gap, const PipelineParams& params) {
@@ -222,7 +234,8 @@ ClusterEvidence gatherEvidence(const Cluster& c, const FrameStages& fs, const Fr
   e.transform_error = background.shift.norm();
   e.match_tolerance = params.change.visibility.match_tolerance;
   const TrackingParams& t = params.change.tracking;
-  const ClusterTrack& track = fs.tracks[k];
+  const FrameStages& fs = self.frame;
+  const ClusterTrack& track = self.tracks[k];
   e.tracked = track.partner >= 0;
   if (!e.tracked) {
     const Eigen::Vector3f extent = c.max - c.min;
@@ -237,7 +250,7 @@ ClusterEvidence gatherEvidence(const Cluster& c, const FrameStages& fs, const Fr
   e.shift = (fromA ? translation : Eigen::Vector3f(-translation)).head<2>() - background.shift;
   e.aligned_share = track.motion.inlier_share;
   e.face_normal = track.face_normal;
-  e.mutual = mutualPartner(fs.tracks, other.tracks, k);
+  e.mutual = mutualPartner(self.tracks, other.tracks, k);
   if (e.mutual)
     e.reverse_error = (translation + other.tracks[static_cast<std::size_t>(track.partner)].motion.translation)
                           .head<2>()
@@ -254,8 +267,9 @@ ClusterEvidence gatherEvidence(const Cluster& c, const FrameStages& fs, const Fr
   if (e.mutual) {
     const ClusterTrack& back = other.tracks[static_cast<std::size_t>(track.partner)];
     const Indices& partner = other.clusters[static_cast<std::size_t>(track.partner)];
-    const SweptPoints arrived = sweptPoints(*other.judged, partner, membersEvidence(partner, otherEvidenceOf),
-                                            back.motion.translation, tolerance);
+    const SweptPoints arrived =
+        sweptPoints(*other.frame.judged, partner, membersEvidence(partner, otherEvidenceOf),
+                    back.motion.translation, tolerance);
     e.arrival_observed = arrived.observed;
     e.arrival_vacated = arrived.vacated;
   }
@@ -271,6 +285,65 @@ ClusterEvidence gatherEvidence(const Cluster& c, const FrameStages& fs, const Fr
   e.min_shift = std::max({params.decision.motion.noise_factor * background.spread, sampleSpacing,
                           2 * static_cast<double>(background.shift.norm())});
   return e;
+}
+
+// Members ascending, clusters by their first member: tracking samples members in order, so the
+// parallel clustering's order must not change a result.
+std::vector<Indices> inCanonicalOrder(std::vector<Indices> clusters) {
+  for (auto& c : clusters) std::sort(c.begin(), c.end());
+  std::sort(clusters.begin(), clusters.end(),
+            [](const Indices& x, const Indices& y) { return x.front() < y.front(); });
+  return clusters;
+}
+
+// Whether `c` has a cue named `name` for which `test` holds.
+template <typename Test>
+bool hasCue(const Cluster& c, const std::string& name, Test&& test) {
+  return std::any_of(c.cues.begin(), c.cues.end(),
+                     [&](const Cue& cue) { return cue.name == name && test(cue); });
+}
+
+// The share of `members` within `distance` of a point of `target` once moved by `shift`.
+double alignedShare(const Cloud& cloud, const Indices& members, const PointIndex& target,
+                    const Eigen::Vector3f& shift, float distance) {
+  int aligned = 0;
+  for (int i : members)
+    aligned +=
+        target.nearestWithin(cloud[static_cast<std::size_t>(i)].getVector3fMap() + shift, distance).index >=
+        0;
+  return members.empty() ? 0.0 : static_cast<double>(aligned) / static_cast<double>(members.size());
+}
+
+// For each cluster of `fs`, the parts (of fs.parts) it holds.
+std::vector<std::vector<std::size_t>> partsOfClusters(const FrameStages& fs, std::size_t points) {
+  std::vector<std::vector<std::size_t>> partsOf(fs.clusters.size());
+  if (fs.parts.empty()) return partsOf;
+  std::vector<int> clusterOf(points, -1);
+  for (std::size_t k = 0; k < fs.clusters.size(); ++k)
+    for (int i : fs.clusters[k]) clusterOf[static_cast<std::size_t>(i)] = static_cast<int>(k);
+  // Parts refine clusters: a part lies in one cluster or, cut below cluster.min_size, in none.
+  for (std::size_t p = 0; p < fs.parts.size(); ++p) {
+    const int k = clusterOf[static_cast<std::size_t>(fs.parts[p].front())];
+    if (k >= 0) partsOf[static_cast<std::size_t>(k)].push_back(p);
+  }
+  return partsOf;
+}
+
+// The points of a split cluster that no part holds (pieces below cluster.min_size) go with the
+// part whose centroid is nearest.
+template <typename Judged>
+void addFragments(std::vector<Judged>& parts, const Indices& whole, const Cloud& cloud) {
+  std::vector<char> inPart(cloud.size(), 0);
+  for (const auto& j : parts)
+    for (int i : j.cluster.indices) inPart[static_cast<std::size_t>(i)] = 1;
+  for (int i : whole) {
+    if (inPart[static_cast<std::size_t>(i)]) continue;
+    const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+    auto nearest = std::min_element(parts.begin(), parts.end(), [&](const Judged& x, const Judged& y) {
+      return (x.cluster.centroid - p).squaredNorm() < (y.cluster.centroid - p).squaredNorm();
+    });
+    nearest->cluster.indices.push_back(i);
+  }
 }
 }  // namespace
 
@@ -327,7 +400,13 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     s.stats[2].points_b = B.ground.rest.size();
   });
   stage(3, [&] {
-    for (auto* f : {&A, &B}) f->clusters = extractClustersFast(*f->cloud, f->ground.rest, params.cluster);
+    ClusterParams finer = params.cluster;
+    finer.tolerance = params.cluster.split_tolerance;
+    for (auto* f : {&A, &B}) {
+      f->clusters = inCanonicalOrder(extractClustersFast(*f->cloud, f->ground.rest, params.cluster));
+      f->parts = finer.tolerance > 0 ? inCanonicalOrder(extractClustersFast(*f->cloud, f->ground.rest, finer))
+                                     : std::vector<Indices>{};
+    }
     s.stats[3].points_a = A.clusters.size();
     s.stats[3].points_b = B.clusters.size();
   });
@@ -351,6 +430,11 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       self.tracks =
           trackClusters({*self.judged, self.clusters, self.judgedOrigin, self.resolution},
                         {*other.judged, other.clusters, other.judgedOrigin, other.resolution}, maxShift, c);
+      self.partTracks =
+          c.visibility.enabled && !self.parts.empty()
+              ? trackClusters({*self.judged, self.parts, self.judgedOrigin, self.resolution},
+                              {*other.judged, other.parts, other.judgedOrigin, other.resolution}, maxShift, c)
+              : std::vector<ClusterTrack>{};
     };
     auto judgeBoth = [&] { tbb::parallel_invoke([&] { judge(A, B); }, [&] { judge(B, A); }); };
     judgeBoth();
@@ -392,59 +476,135 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     result.background_shift = background.shift;
     const std::array<std::vector<Evidence>, 2> evidence = {evidencePerPoint(A, pair.a.size()),
                                                            evidencePerPoint(B, pair.b.size())};
-    int nextId = 0;
+    // A decided cluster, with the first point of the cluster it was tracked onto (-1: none).
+    struct Judged {
+      Cluster cluster;
+      int partnerPoint = -1;
+      Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // registered onto the other frame
+    };
+    auto judge = [&](int f, const ClusterSet& self, const ClusterSet& other, std::size_t k) {
+      Judged j;
+      Cluster& c = j.cluster;
+      const auto& evidenceOf = evidence[static_cast<std::size_t>(f)];
+      c = describeCluster(self, k, evidenceOf);
+      c.range = (c.centroid - A.origin).norm();
+      const ClusterEvidence e =
+          gatherEvidence(c, self, other, f == 0, k, evidenceOf, evidence[static_cast<std::size_t>(1 - f)],
+                         background, gap, params);
+      if (e.tracked) {
+        const ClusterTrack& track = self.tracks[k];
+        j.partnerPoint = other.clusters[static_cast<std::size_t>(track.partner)].front();
+        j.translation = track.motion.translation;
+        c.displacement = f == 0 ? track.motion.translation : Eigen::Vector3f(-track.motion.translation);
+        c.displacement.head<2>() -= background.shift;
+        c.aligned_share = track.motion.inlier_share;
+      }
+      ClusterDecision decision = decideCluster(e, params.decision);
+      c.speed = decision.speed;
+      if (e.tracked) {
+        const MotionParams& m = params.decision.motion;
+        c.motion = c.speed < m.stationary_speed ? MotionClass::Stationary
+                   : c.speed < m.fast_speed     ? MotionClass::SlowMoving
+                                                : MotionClass::FastMoving;
+      }
+      c.dynamic = decision.dynamic;
+      c.ambiguous = decision.ambiguous;
+      c.score = decision.score;
+      c.cues = std::move(decision.cues);
+      c.rule = std::move(decision.rule);
+      c.reason = std::move(decision.reason);
+      return j;
+    };
+    std::array<std::vector<Judged>, 2> judged;
     for (int f = 0; f < 2; ++f) {
       const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
       const FrameStages& other = s.frames[static_cast<std::size_t>(1 - f)];
+      const ClusterSet whole{fs, fs.clusters, fs.tracks}, otherWhole{other, other.clusters, other.tracks};
+      const ClusterSet parts{fs, fs.parts, fs.partTracks}, otherParts{other, other.parts, other.partTracks};
+      const auto partsOf = partsOfClusters(fs, fs.cloud->size());
+      std::unique_ptr<PointIndex> otherPoints;  // built when a split needs it
+      for (std::size_t k = 0; k < fs.clusters.size(); ++k) {
+        Judged all = judge(f, whole, otherWhole, k);
+        std::vector<Judged> split;
+        if (params.change.visibility.enabled && partsOf[k].size() >= 2)
+          for (std::size_t part : partsOf[k]) split.push_back(judge(f, parts, otherParts, part));
+        // Cut where its parts clearly disagree: a mover touching a wall, a hedge or a parked car.
+        // A part is cut out as a mover only when tracked as moving and seen gone from where it
+        // was (its swept or vacated points); another stays behind as static when larger than a
+        // vehicle, or when its own registration found no motion and the mover's motion does not
+        // carry it: the rest of a vehicle slides along itself with it (a truck's side, seen
+        // apart, looks still).
+        auto tracksAsMoving = [&](const Judged& j) {
+          const auto votesMoving = [](const Cue& cue) { return cue.score() > 0; };
+          return j.cluster.dynamic && !j.cluster.ambiguous && hasCue(j.cluster, "motion", votesMoving) &&
+                 (hasCue(j.cluster, "swept", votesMoving) || hasCue(j.cluster, "vacated", votesMoving));
+        };
+        auto staysBehind = [&](const Judged& j, const Judged& mover) {
+          if (j.cluster.dynamic || j.cluster.ambiguous || -j.cluster.score < params.decision.ambiguity)
+            return false;
+          if ((j.cluster.max - j.cluster.min).head<2>().maxCoeff() > params.change.tracking.max_extent)
+            return true;
+          if (!hasCue(j.cluster, "motion", [](const Cue& cue) { return cue.vote < 0; })) return false;
+          if (!otherPoints) otherPoints = std::make_unique<PointIndex>(*other.judged, other.ground.rest);
+          const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
+          const double still =
+              alignedShare(*fs.judged, j.cluster.indices, *otherPoints, Eigen::Vector3f::Zero(), tolerance);
+          const double carried =
+              alignedShare(*fs.judged, j.cluster.indices, *otherPoints, mover.translation, tolerance);
+          return still - carried >= params.change.tracking.min_gain;
+        };
+        const bool cut = std::any_of(split.begin(), split.end(), [&](const Judged& mover) {
+          return tracksAsMoving(mover) && std::any_of(split.begin(), split.end(),
+                                                      [&](const Judged& j) { return staysBehind(j, mover); });
+        });
+        if (!cut) {
+          judged[static_cast<std::size_t>(f)].push_back(std::move(all));
+          continue;
+        }
+        addFragments(split, all.cluster.indices, *fs.judged);
+        char why[160];
+        std::snprintf(why, sizeof why,
+                      "split from a cluster of %zu points whose parts %.2f m apart disagree: ",
+                      all.cluster.indices.size(), params.cluster.split_tolerance);
+        for (Judged& j : split) {
+          j.cluster.reason = why + j.cluster.reason;
+          judged[static_cast<std::size_t>(f)].push_back(std::move(j));
+        }
+      }
+    }
+    int nextId = 0;
+    std::vector<int> partnerPoints;  // per cluster of the result
+    for (int f = 0; f < 2; ++f) {
+      const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
       FrameLabels& out = f == 0 ? result.a : result.b;
       const std::size_t n = f == 0 ? pair.a.size() : pair.b.size();
       out.labels.assign(n, static_cast<std::uint8_t>(PointLabel::Noise));
       out.cluster.assign(n, -1);
       for (int i : fs.ground.ground)
         out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Ground);
-      const int otherFirstId = f == 0 ? static_cast<int>(fs.clusters.size()) : 0;
       const std::size_t firstCluster = result.clusters.size();
-      const std::vector<Evidence>& evidenceOf = evidence[static_cast<std::size_t>(f)];
-      for (std::size_t k = 0; k < fs.clusters.size(); ++k) {
-        Cluster c = describeCluster(fs, k, evidenceOf);
+      for (Judged& j : judged[static_cast<std::size_t>(f)]) {
+        Cluster& c = j.cluster;
         c.id = nextId++;
         c.frame = f;
-        c.range = (c.centroid - A.origin).norm();
-        const ClusterEvidence e =
-            gatherEvidence(c, fs, other, f == 0, k, evidenceOf, evidence[static_cast<std::size_t>(1 - f)],
-                           background, gap, params);
-        if (e.tracked) {
-          const ClusterTrack& track = fs.tracks[k];
-          c.match = otherFirstId + track.partner;
-          c.displacement = f == 0 ? track.motion.translation : Eigen::Vector3f(-track.motion.translation);
-          c.displacement.head<2>() -= background.shift;
-          c.aligned_share = track.motion.inlier_share;
-        }
-        ClusterDecision decision = decideCluster(e, params.decision);
-        c.speed = decision.speed;
-        if (e.tracked) {
-          const MotionParams& m = params.decision.motion;
-          c.motion = c.speed < m.stationary_speed ? MotionClass::Stationary
-                     : c.speed < m.fast_speed     ? MotionClass::SlowMoving
-                                                  : MotionClass::FastMoving;
-        }
-        c.dynamic = decision.dynamic;
-        c.ambiguous = decision.ambiguous;
-        c.score = decision.score;
-        c.cues = std::move(decision.cues);
-        c.rule = std::move(decision.rule);
-        c.reason = std::move(decision.reason);
         const auto label = static_cast<std::uint8_t>(c.dynamic ? PointLabel::Dynamic : PointLabel::Static);
         for (int i : c.indices) {
           out.labels[static_cast<std::size_t>(i)] = label;
           out.cluster[static_cast<std::size_t>(i)] = c.id;
         }
+        partnerPoints.push_back(j.partnerPoint);
         result.clusters.push_back(std::move(c));
       }
       if (params.decision.growth.enabled)
         growDynamicClusters(result.clusters, firstCluster,
                             {*fs.judged, fs.judgedOrigin, fs.ground.ground, fs.judgedPlanes, fs.finite}, out,
                             static_cast<float>(params.cluster.tolerance), params.decision.growth);
+    }
+    // Tracked onto: the result's cluster that holds the partner's first point.
+    for (std::size_t k = 0; k < result.clusters.size(); ++k) {
+      if (partnerPoints[k] < 0) continue;
+      const FrameLabels& other = result.clusters[k].frame == 0 ? result.b : result.a;
+      result.clusters[k].match = other.cluster[static_cast<std::size_t>(partnerPoints[k])];
     }
   });
   s.stats[5].name = kStages[5];

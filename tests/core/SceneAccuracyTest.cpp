@@ -12,7 +12,9 @@
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/Report.hpp"
+#include "dor/sim/Scenarios.hpp"
 #include "dor/sim/Sequence.hpp"
+#include "dor/sim/SensorProfile.hpp"
 
 using namespace dor;
 
@@ -110,6 +112,32 @@ TEST(GeneratedScenes, VisibilityAndTrackingBeatThePaperFaithfulSetting) {
   const Scored ours = runScene(sim::SceneConfig::Motion::Straight, 0.1);
   EXPECT_GT(ours.eval.da, faithful.eval.da + 30);
   EXPECT_GE(ours.eval.sa, faithful.eval.sa - 0.1);
+}
+
+// A car passing 0.1-0.3 m from parked cars, and one 0.3-0.7 m from a hedge: one cluster each with
+// what they pass at cluster.tolerance, cut apart where the parts disagree.
+TEST(GeneratedScenes, MoversTouchingParkedCarsOrAHedgeAreCutOutOfTheirCluster) {
+  for (const char* scenario : {"parked-beside-movers", "mover-beside-hedge"}) {
+    const auto seq = sim::generateScenario(scenario, 1, sim::sensorProfile("hdl-64e"), {0.0, 0.1});
+    FramePair pair;
+    pair.a = seq.frames[0].frame;
+    pair.b = seq.frames[1].frame;
+    pair.b_to_a = seq.transformBToA(0, 1);
+    PipelineParams whole;
+    whole.cluster.split_tolerance = 0;
+    const auto unsplit = runPipeline(pair, whole);
+    const auto split = runPipeline(pair, PipelineParams{});
+    const auto before = evaluate(unsplit.a.labels, seq.frames[0].labels, pair.a.cloud.get());
+    const auto after = evaluate(split.a.labels, seq.frames[0].labels, pair.a.cloud.get());
+    EXPECT_LT(before.da, 50) << scenario;
+    EXPECT_GT(after.da, 80) << scenario;
+    EXPECT_GT(after.sa, 99.5) << scenario;
+    // The cut names itself in the reasons of the parts.
+    const bool named = std::any_of(split.clusters.begin(), split.clusters.end(), [](const Cluster& c) {
+      return c.dynamic && c.reason.rfind("split from a cluster of", 0) == 0;
+    });
+    EXPECT_TRUE(named) << scenario;
+  }
 }
 
 TEST(GeneratedScenes, ClustersCarryEvidenceAndSpeed) {
