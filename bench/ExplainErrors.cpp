@@ -14,13 +14,14 @@
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/sim/Scenarios.hpp"
-#include "dor/sim/Sequence.hpp"
 #include "dor/sim/SensorProfile.hpp"
+#include "dor/sim/Sequence.hpp"
 
 int main(int argc, char** argv) {
   if (argc < 4) {
-    std::fprintf(stderr, "usage: dor_explain SEQ_DIR I J | --demo SEED GAP | --scenario SENSOR CASE SEED GAP "
-                         "[KEY=VALUE...]\n");
+    std::fprintf(stderr,
+                 "usage: dor_explain SEQ_DIR I J | --demo SEED GAP | --scenario SENSOR CASE SEED GAP "
+                 "[KEY=VALUE...]\n");
     return 2;
   }
   dor::FramePair pair;
