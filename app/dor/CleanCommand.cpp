@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "Commands.hpp"
+#include "ParamOptions.hpp"
 #include "SequenceOptions.hpp"
 #include "dor/core/SequenceCleaner.hpp"
 
@@ -16,7 +17,8 @@ namespace {
 
 struct CleanArgs {
   SequenceOptions input;
-  std::string out, merge, paramsFile, shard = "0/1";
+  ParamOptions parameters;
+  std::string out, merge, shard = "0/1";
   std::size_t from = 0;
   std::optional<std::size_t> to;
   std::size_t gap = 1;
@@ -99,7 +101,7 @@ void run(const CleanArgs& args) {
   }
   const auto sequence = args.input.open();
   if (args.out.empty()) throw std::runtime_error("--out OUT is required");
-  const auto params = args.paramsFile.empty() ? dor::PipelineParams{} : dor::loadParamsFile(args.paramsFile);
+  const auto params = args.parameters.params();
   dor::CleanOptions options;
   options.first = args.from;
   if (args.to) options.last = *args.to;
@@ -144,7 +146,7 @@ void addCleanCommand(CLI::App& app) {
   cmd->add_option("--to", args->to, "last scan (index, inclusive; default: the last)");
   cmd->add_option("--gap", args->gap, "clean each scan against the one this many scans later")
       ->capture_default_str();
-  cmd->add_option("--params", args->paramsFile, "parameter JSON (see `dor params`)");
+  args->parameters.addTo(*cmd);
   cmd->add_option("--map-voxel", args->mapVoxel, "voxel edge of map.pcd and dynamic_map.pcd (m)")
       ->capture_default_str();
   cmd->add_option("--map-vote", args->mapVote,

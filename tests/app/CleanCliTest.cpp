@@ -19,6 +19,7 @@
 #include "../sim/SimTestUtil.hpp"
 #include "CliTestUtil.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/core/Presets.hpp"
 #include "dor/sim/KittiWriter.hpp"
 #ifdef DOR_HAVE_BAG
 #include "../bag/BagWriter.hpp"
@@ -166,6 +167,7 @@ TEST(Clean, BadInputsExitTwoNamingTheProblem) {
       {"eval --map " + out.str() + "/none", "/none/clean.json: cannot open"},
       {"clean" + sequence + " --shard 1/4 --map-vote 0.1", "give it to dor clean --merge"},
       {"clean --merge " + d.cleaned + " --map-vote 0", "--map-vote must lie in (0, 1]"},
+      {"clean" + sequence + " --preset no-such-sensor", "no preset 'no-such-sensor'"},
   };
   for (const auto& [args, message] : cases) {
     const auto r = runDor(args);
@@ -173,6 +175,20 @@ TEST(Clean, BadInputsExitTwoNamingTheProblem) {
     EXPECT_NE(r.out.find(message), std::string::npos) << args << "\n" << r.out;
   }
   EXPECT_FALSE(fs::exists(fs::path(d.sequence) / "clean.json"));
+}
+
+TEST(Clean, APresetAndParamsOverItAreWhatTheScansAreCleanedWith) {
+  const auto& d = drive();
+  SimTempDir out("clean_preset");
+  std::ofstream(out.path() / "p.json") << R"({"cluster": {"tolerance": 0.4}})";
+  const auto r = runDor("clean --kitti " + d.sequence + " --to 1 --preset paper-faithful --params " +
+                        (out.path() / "p.json").string() + " --out " + out.str() + "/clean");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto config = nlohmann::json::parse(readBytes(out.path() / "clean" / "clean.json"));
+  const auto expected = dor::loadParamsFile(out.path() / "p.json", dor::loadPreset("paper-faithful"));
+  EXPECT_EQ(config["parameters"], dor::toJson(expected));
+  EXPECT_FALSE(expected.change.visibility.enabled);
+  EXPECT_DOUBLE_EQ(expected.cluster.tolerance, 0.4);
 }
 
 TEST(Clean, EvalScoresTheMapAsTheDynamicMapBenchmarkDoes) {
