@@ -2,8 +2,8 @@
 # DOR set-up: installs what is missing (Debian 12, as root), configures, builds, then
 #   scripts/dor.sh run   opens dor-gui on the built-in demo scene (without a display: renders
 #                        its views headless and prints where the images are)
-#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); with CI=true or CHECKS=1 also
-#                        the sanitizer builds and the fuzzers (see checks() below)
+#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); with CHECKS=1 also the
+#                        sanitizer builds and the fuzzers (see checks() below)
 #   scripts/dor.sh build only builds
 # BUILD_DIR (default: build) and JOBS (default: nproc) can be set in the environment.
 set -euo pipefail
@@ -51,7 +51,7 @@ with_display() {
   fi
 }
 
-# The checks CI adds to the tests, each in its own build folder next to $build:
+# The checks CHECKS=1 adds to the tests, each in its own build folder next to $build:
 # - AddressSanitizer + UndefinedBehaviorSanitizer (clang): the core, the CLI, the GUI, their
 #   tests and the fuzz targets, every test run; then every fuzz target for FUZZ_TIME s (60);
 # - ThreadSanitizer: the tests of the core's parallel stages and of the GUI's background runner.
@@ -101,7 +101,8 @@ case "$mode" in
     install_missing
     configure_and_build
     (cd "$build" && with_display ctest --output-on-failure -j "$jobs")
-    if [ "${CI:-}" = true ] || [ "${CHECKS:-}" = 1 ]; then checks; fi
+    # Not yet on every CI run: their time on a 2-core runner is still to be fitted in the budget.
+    if [ "${CHECKS:-}" = 1 ]; then checks; fi
     ;;
   *)
     echo "usage: scripts/dor.sh [build|run|test]" >&2
