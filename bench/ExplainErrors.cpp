@@ -76,6 +76,11 @@ int main(int argc, char** argv) {
     if (!wrong && !(c.dynamic && still > 0) && !(!c.dynamic && moving > 0)) continue;
     std::printf("\ncluster %d: %zu points (%d moving, %d static) at %.1f m, %s\n  %s\n", c.id,
                 c.indices.size(), moving, still, c.range, c.dynamic ? "REMOVED" : "KEPT", c.reason.c_str());
+    if (c.match >= 0) {
+      const auto& partner = result.clusters[static_cast<std::size_t>(c.match)];
+      std::printf("  tracked onto B's cluster %d (%zu points), %s\n", partner.id, partner.indices.size(),
+                  partner.reason.c_str());
+    }
   }
   // Moving points no cluster holds.
   int loose = 0;
