@@ -31,6 +31,7 @@ add_library(dor_ui STATIC
   src/HelpOverlay.cpp
   src/GroundTruth.cpp
   src/PairLoader.cpp
+  src/BagInput.cpp
   src/HandDecisionModel.cpp
   src/ParamsCommand.cpp
   src/ViewController.cpp
@@ -61,6 +62,10 @@ target_compile_options(dor_ui PRIVATE ${DOR_WARNINGS})
 target_link_libraries(dor_ui
   PUBLIC dor_core Qt5::Widgets Qt5::Concurrent ${VTK_LIBRARIES}
   PRIVATE nlohmann_json::nlohmann_json X11::X11)
+if(TARGET dor_bag)
+  target_link_libraries(dor_ui PRIVATE dor_bag)
+  target_compile_definitions(dor_ui PRIVATE DOR_HAVE_BAG)
+endif()
 if(TARGET dor_sim)
   target_link_libraries(dor_ui PRIVATE dor_sim)
   target_compile_definitions(dor_ui PRIVATE DOR_HAVE_SIM)

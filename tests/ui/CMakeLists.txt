@@ -26,6 +26,7 @@ add_executable(dor_ui_gl_tests
   HeadlessTest.cpp
   MainWindowTest.cpp
   DailyUseTest.cpp
+  DatasetTest.cpp
 )
 # The window on screens of several sizes; each run starts its own Xvfb of that size.
 add_executable(dor_ui_layout_tests TestMain.cpp LayoutTest.cpp)
@@ -39,6 +40,10 @@ foreach(t dor_ui_tests dor_ui_gl_tests dor_ui_layout_tests)
   if(TARGET dor_sim)
     target_link_libraries(${t} PRIVATE dor_sim)
     target_compile_definitions(${t} PRIVATE DOR_HAVE_SIM)
+  endif()
+  if(TARGET dor_bag)
+    target_link_libraries(${t} PRIVATE dor_ros)
+    target_compile_definitions(${t} PRIVATE DOR_HAVE_BAG)
   endif()
   vtk_module_autoinit(TARGETS ${t} MODULES ${VTK_LIBRARIES})
   add_dependencies(${t} dor-gui dor)

@@ -6,10 +6,12 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
+#include <QLabel>
 #include <QMessageBox>
 #include <QPushButton>
 #include <QSettings>
 #include <QSpinBox>
+#include <algorithm>
 
 #include "dor/ui/OffscreenRenderer.hpp"
 #include "dor/ui/SettingsKeys.hpp"
@@ -96,6 +98,41 @@ std::optional<ScreenshotChoice> askScreenshot(QWidget* parent, const QString& fo
       askSaveFile(parent, "Save screenshot", folder + "/" + name + ".png", "PNG images (*.png)", "png");
   if (choice.path.isEmpty()) return std::nullopt;
   return choice;
+}
+
+QString askBag(QWidget* parent, const QString& folder) {
+  return QFileDialog::getOpenFileName(parent, "Open a ROS bag", folder, "ROS 1 bags (*.bag);;All files (*)");
+}
+
+std::optional<BagChoice> askBagTopics(QWidget* parent, const QString& file,
+                                      const std::vector<BagTopic>& topics, const BagChoice& initial) {
+  QDialog dialog(parent);
+  dialog.setObjectName("bagTopics");
+  dialog.setWindowTitle("Open " + QFileInfo(file).fileName());
+  auto* form = new QFormLayout(&dialog);
+  auto* scans = new QComboBox(&dialog);
+  scans->setObjectName("scanTopic");
+  auto* poses = new QComboBox(&dialog);
+  poses->setObjectName("poseTopic");
+  poses->addItem("none: register each pair", QString());
+  for (const auto& t : topics) {
+    const QString text = QString("%1 (%2, %3 messages)").arg(t.name, t.type).arg(t.messages);
+    if (isCloudTopic(t)) scans->addItem(text, t.name);
+    if (isPoseTopic(t)) poses->addItem(text, t.name);
+  }
+  scans->setCurrentIndex(std::max(0, scans->findData(initial.topic)));
+  poses->setCurrentIndex(std::max(0, poses->findData(initial.poseTopic)));
+  form->addRow("Scans", scans);
+  form->addRow("Poses", poses);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel, &dialog);
+  buttons->button(QDialogButtonBox::Ok)->setEnabled(scans->count() > 0);
+  if (scans->count() == 0)
+    form->addRow(new QLabel("This bag has no sensor_msgs/PointCloud2 topic.", &dialog));
+  form->addRow(buttons);
+  QObject::connect(buttons, &QDialogButtonBox::accepted, &dialog, &QDialog::accept);
+  QObject::connect(buttons, &QDialogButtonBox::rejected, &dialog, &QDialog::reject);
+  if (dialog.exec() != QDialog::Accepted) return std::nullopt;
+  return BagChoice{file, scans->currentData().toString(), poses->currentData().toString()};
 }
 
 CloseAnswer askBeforeClose(QWidget* parent, const QStringList& pairs) {

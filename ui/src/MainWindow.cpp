@@ -36,6 +36,7 @@
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/Presets.hpp"
 #include "dor/core/Report.hpp"
+#include "dor/ui/BagInput.hpp"
 #include "dor/ui/ClusterDetails.hpp"
 #include "dor/ui/ClusterPanel.hpp"
 #include "dor/ui/Dialogs.hpp"
@@ -258,10 +259,58 @@ void MainWindow::openPair(const QString& a, const QString& b) {
   openInputs(spec);
 }
 
-void MainWindow::openSequence(const QString& dir, int indexA) {
+void MainWindow::openSequence(const QString& dir, int indexA, int gap) {
   dataFolder_ = QFileInfo(dir).absolutePath();
   statusBar()->showMessage("loading ...");
-  loader_->openSequence(dir, static_cast<std::size_t>(std::max(indexA, 0)));
+  loader_->openSequence(dir, static_cast<std::size_t>(std::max(indexA, 0)), gap);
+}
+
+void MainWindow::openBag(const BagChoice& bag, int indexA, int gap) {
+  dataFolder_ = QFileInfo(bag.file).absolutePath();
+  statusBar()->showMessage("reading " + bag.file + " ...");
+  loader_->openBag(bag, static_cast<std::size_t>(std::max(indexA, 0)), gap);
+}
+
+void MainWindow::askBagTopics(const QString& file) {
+  attempt([&] {
+    const auto topics = bagTopics(file);
+    QSettings s(settings::kOrganisation, settings::kApplication);
+    const BagChoice last{s.value(settings::kBagFile).toString(), s.value(settings::kBagTopic).toString(),
+                         s.value(settings::kBagPoseTopic).toString()};
+    if (const auto choice = dialogs::askBagTopics(this, file, topics, defaultBagChoice(file, topics, last)))
+      openBag(*choice);
+  });
+}
+
+void MainWindow::openCleanedRun(const QString& dir) {
+  attempt([&] {
+    const std::string config = QDir(dir).filePath("clean.json").toStdString();
+    nlohmann::json run;
+    std::ifstream in(config);
+    try {
+      run = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(config + ": not valid JSON (" + e.what() + ")");
+    }
+    // The run's parameters (one undoable step) and its first pair at its gap: each pair then
+    // shows what dor clean did to its first scan.
+    const auto& input = run.value("input", nlohmann::json::object());
+    const auto params = dor::paramsFromJson(run.value("parameters", nlohmann::json::object()));
+    const int gap = run.value("gap", 1), first = run.value("first", 0);
+    if (!input.contains("kitti") && !input.contains("bag"))
+      throw std::runtime_error(config + ": names no input (kitti or bag)");
+    setParams(params);
+    if (input.contains("kitti")) {
+      openSequence(QString::fromStdString(input.at("kitti").get<std::string>()), first, gap);
+    } else {
+      openBag({QString::fromStdString(input.at("bag").get<std::string>()),
+               QString::fromStdString(input.value("topic", "")),
+               QString::fromStdString(input.value("pose_topic", ""))},
+              first, gap);
+    }
+    note("the dor clean run in " + dir + ": its input from scan " + QString::number(first) + ", gap " +
+         QString::number(gap) + ", its parameters");
+  });
 }
 
 void MainWindow::openInputs(const dor::InputSpec& spec, const QString& labelsA, const QString& labelsB) {
@@ -295,9 +344,16 @@ void MainWindow::onLoaded(const LoadedPair& loaded) {
   if (!loaded.stepped && !loader_->isDemo()) {
     const auto& spec = loader_->spec();
     const RecentFiles::Entry entry =
-        spec.kitti.empty()
-            ? RecentFiles::Entry{QString::fromStdString(spec.a), QString::fromStdString(spec.b)}
-            : RecentFiles::Entry{QString::fromStdString(spec.kitti)};
+        !spec.kitti.empty() ? RecentFiles::Entry{QString::fromStdString(spec.kitti)}
+        : spec.sequence     ? RecentFiles::Entry{QString::fromStdString(spec.sequence->source())}
+                        : RecentFiles::Entry{QString::fromStdString(spec.a), QString::fromStdString(spec.b)};
+    if (const auto& bag = loader_->bag()) {
+      // A recent bag opens with the topics chosen last.
+      QSettings s(settings::kOrganisation, settings::kApplication);
+      s.setValue(settings::kBagFile, bag->file);
+      s.setValue(settings::kBagTopic, bag->topic);
+      s.setValue(settings::kBagPoseTopic, bag->poseTopic);
+    }
     if (!entry.front().isEmpty()) {
       recent_.add(entry);
       rebuildRecentMenu();
@@ -363,7 +419,7 @@ void MainWindow::updateSequenceControls() {
   const auto& sequence = loader_->sequence();
   {
     const QSignalBlocker block(gapSpin_);
-    gapSpin_->setEnabled(sequence.has_value());
+    gapSpin_->setEnabled(sequence != nullptr);
     gapSpin_->setRange(1, std::max(loader_->maxGap(), 1));
     gapSpin_->setValue(loader_->gap());
   }
@@ -375,8 +431,9 @@ void MainWindow::updateSequenceControls() {
   }
   const std::size_t a = loader_->index(), b = a + static_cast<std::size_t>(loader_->gap());
   QString text = QString(" pair %1 - %2 of %3 scans").arg(a).arg(b).arg(sequence->size());
-  if (b < sequence->times.size())
-    text += QString(" (%1 s apart)").arg(fmt(sequence->times[b] - sequence->times[a]));
+  if (b < sequence->size())
+    if (const auto ta = sequence->time(a), tb = sequence->time(b); ta && tb)
+      text += QString(" (%1 s apart)").arg(fmt(*tb - *ta));
   sequenceLabel_->setText(text + " ");
   actions_->next->setEnabled(b + 1 < sequence->size());
   actions_->previous->setEnabled(a > 0);
@@ -385,7 +442,14 @@ void MainWindow::updateSequenceControls() {
 void MainWindow::handleFiles(const QStringList& paths) {
   if (paths.isEmpty()) return;
   if (paths.size() == 1 && QFileInfo(paths.front()).isDir()) {
-    openSequence(paths.front());
+    if (QFileInfo::exists(QDir(paths.front()).filePath("clean.json")))
+      openCleanedRun(paths.front());
+    else
+      openSequence(paths.front());
+    return;
+  }
+  if (paths.size() == 1 && QFileInfo(paths.front()).suffix().toLower() == "bag") {
+    askBagTopics(paths.front());
     return;
   }
   if (paths.size() == 1 && QFileInfo(paths.front()).suffix().toLower() == "json") {
@@ -416,8 +480,8 @@ void MainWindow::handleFiles(const QStringList& paths) {
     return;
   }
   showError("Cannot open " + paths.join(", ") +
-            ": drop two point clouds (.bin, .pcd, .ply), a sequence folder, a parameter or hand decision "
-            "file (.json) or ground truth (.label)");
+            ": drop two point clouds (.bin, .pcd, .ply), a sequence folder, a ROS bag (.bag), a dor clean "
+            "output folder, a parameter or hand decision file (.json) or ground truth (.label)");
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {

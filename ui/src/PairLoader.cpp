@@ -13,15 +13,16 @@ namespace {
 
 struct Outcome {
   LoadedPair loaded;
-  dor::InputSpec spec;  // as loaded (a fitted gap)
-  std::optional<dor::KittiSequence> sequence;
+  dor::InputSpec spec;  // as loaded (a fitted gap, the bag's sequence)
+  std::shared_ptr<const dor::ScanSequence> sequence;
   QString error;
 };
 
-QString describe(const dor::InputSpec& spec) {
-  if (!spec.kitti.empty())
+QString describe(const dor::InputSpec& spec, const dor::ScanSequence* sequence) {
+  if (sequence)
     return QString("%1 pair %2 %3")
-        .arg(QFileInfo(QString::fromStdString(spec.kitti)).fileName())
+        .arg(QFileInfo(QString::fromStdString(spec.kitti.empty() ? sequence->source() : spec.kitti))
+                 .fileName())
         .arg(spec.index_a)
         .arg(spec.index_b);
   return QFileInfo(QString::fromStdString(spec.a)).fileName() + " + " +
@@ -40,17 +41,30 @@ void PairLoader::open(const dor::InputSpec& spec, const QString& labelsA, const 
   pendingSpec_ = spec;
   pendingLabelsA_ = labelsA;
   pendingLabelsB_ = labelsB;
+  pendingBag_.reset();
   pendingDemo_ = false;
   start(false);
 }
 
-void PairLoader::openSequence(const QString& dir, std::size_t indexA) {
+void PairLoader::openSequence(const QString& dir, std::size_t indexA, int gap) {
   pendingSpec_ = {};
   pendingSpec_.kitti = dir.toStdString();
   pendingSpec_.index_a = indexA;
-  pendingSpec_.index_b = indexA + static_cast<std::size_t>(gap_);
+  pendingSpec_.index_b = indexA + static_cast<std::size_t>(gap > 0 ? gap : gap_);
   pendingLabelsA_.clear();
   pendingLabelsB_.clear();
+  pendingBag_.reset();
+  pendingDemo_ = false;
+  start(false, true);
+}
+
+void PairLoader::openBag(const BagChoice& bag, std::size_t indexA, int gap) {
+  pendingSpec_ = {};
+  pendingSpec_.index_a = indexA;
+  pendingSpec_.index_b = indexA + static_cast<std::size_t>(gap > 0 ? gap : gap_);
+  pendingLabelsA_.clear();
+  pendingLabelsB_.clear();
+  pendingBag_ = bag;
   pendingDemo_ = false;
   start(false, true);
 }
@@ -59,6 +73,7 @@ void PairLoader::openDemo() {
   pendingSpec_ = {};
   pendingLabelsA_.clear();
   pendingLabelsB_.clear();
+  pendingBag_.reset();
   pendingDemo_ = true;
   start(false);
 }
@@ -69,6 +84,7 @@ void PairLoader::setAlign(dor::InputSpec::Align align) {
   pendingSpec_.align = align;
   pendingLabelsA_ = labelsA_;
   pendingLabelsB_ = labelsB_;
+  pendingBag_ = bag_;
   pendingDemo_ = false;
   start(true);
 }
@@ -118,6 +134,7 @@ void PairLoader::stepTo(std::size_t index, int gap) {
   pendingSpec_.time_b.reset();
   pendingLabelsA_.clear();
   pendingLabelsB_.clear();
+  pendingBag_ = bag_;
   pendingDemo_ = false;
   start(true);
 }
@@ -131,9 +148,10 @@ void PairLoader::start(bool stepped, bool fitGap) {
   const dor::InputSpec spec = pendingSpec_;
   const std::string labelsA = pendingLabelsA_.toStdString(), labelsB = pendingLabelsB_.toStdString();
   const bool demo = pendingDemo_;
+  const std::optional<BagChoice> bag = pendingBag_;
   const dor::AlignParams alignParams = alignParams_;
   auto* watcher = new QFutureWatcher<Outcome>(this);
-  connect(watcher, &QFutureWatcher<Outcome>::finished, this, [this, watcher, serial, demo] {
+  connect(watcher, &QFutureWatcher<Outcome>::finished, this, [this, watcher, serial, demo, bag] {
     watcher->deleteLater();
     if (serial != serial_) return;  // a newer request replaced this one
     busy_ = false;
@@ -145,6 +163,7 @@ void PairLoader::start(bool stepped, bool fitGap) {
       labelsA_ = pendingLabelsA_;
       labelsB_ = pendingLabelsB_;
       sequence_ = std::move(outcome.sequence);
+      bag_ = bag;
       index_ = sequence_ ? spec.index_a : 0;
       if (sequence_ && spec.index_b > spec.index_a) gap_ = static_cast<int>(spec.index_b - spec.index_a);
     }
@@ -154,7 +173,7 @@ void PairLoader::start(bool stepped, bool fitGap) {
     else
       emit failed(outcome.error);
   });
-  watcher->setFuture(QtConcurrent::run([spec, labelsA, labelsB, demo, stepped, fitGap, alignParams] {
+  watcher->setFuture(QtConcurrent::run([spec, labelsA, labelsB, demo, bag, stepped, fitGap, alignParams] {
     Outcome outcome;
     outcome.spec = spec;
     try {
@@ -164,9 +183,10 @@ void PairLoader::start(bool stepped, bool fitGap) {
         outcome.loaded.description = "the demo scene";
         outcome.loaded.key = "demo";
       } else {
-        if (!spec.kitti.empty()) {
-          outcome.sequence = dor::openKittiSequence(spec.kitti);
-          auto& s = outcome.spec;
+        auto& s = outcome.spec;
+        if (bag && !s.sequence) s.sequence = dor::ui::openBag(*bag);  // kept for the steps that follow
+        outcome.sequence = s.kitti.empty() ? s.sequence : dor::openKittiScans(s.kitti);
+        if (outcome.sequence) {
           const std::size_t n = outcome.sequence->size();
           if (fitGap && n >= 2) {
             // A remembered gap larger than this sequence allows shrinks to what it allows.
@@ -174,12 +194,14 @@ void PairLoader::start(bool stepped, bool fitGap) {
             s.index_a = std::min(s.index_a, s.index_b - 1);
           }
           if (s.index_a >= n || s.index_b >= n)
-            throw std::runtime_error(spec.kitti + ": pair " + std::to_string(s.index_a) + " " +
-                                     std::to_string(s.index_b) + " is beyond the " + std::to_string(n) +
+            throw std::runtime_error(outcome.sequence->source() + ": pair " + std::to_string(s.index_a) +
+                                     " " + std::to_string(s.index_b) + " is beyond the " + std::to_string(n) +
                                      " scans");
         }
-        pair = std::make_shared<dor::FramePair>(dor::loadFramePair(outcome.spec, alignParams));
-        outcome.loaded.description = describe(outcome.spec);
+        dor::InputSpec load = s;
+        load.sequence = outcome.sequence;  // a KITTI folder is read once
+        pair = std::make_shared<dor::FramePair>(dor::loadFramePair(load, alignParams));
+        outcome.loaded.description = describe(s, outcome.sequence.get());
         outcome.loaded.key = QString::fromStdString(pair->a.source + "\n" + pair->b.source);
       }
       // Ground truth: the files given (a bad one is an error), else the labels/ beside the scans

@@ -16,6 +16,7 @@
 #include <QToolBar>
 #include <QUndoStack>
 
+#include "dor/ui/BagInput.hpp"
 #include "dor/ui/ClusterPanel.hpp"
 #include "dor/ui/DemoScene.hpp"
 #include "dor/ui/Dialogs.hpp"
@@ -64,12 +65,24 @@ WindowActions::WindowActions(MainWindow& w) {
         if (!dir.isEmpty()) w.openSequence(dir);
       },
       "Open a KITTI-style sequence folder (velodyne/, poses.txt, calib.txt, labels/)", "open-sequence");
+  auto* openBag = action(
+      "Open ROS &bag...", {QKeySequence("Ctrl+B")},
+      [&w] {
+        const QString file = dialogs::askBag(&w, w.dataFolder_);
+        if (!file.isEmpty()) w.askBagTopics(file);
+      },
+      "Open a ROS 1 bag: choose its sensor_msgs/PointCloud2 topic and its poses, then step through its "
+      "scans",
+      "open-bag");
+  openBag->setEnabled(bagsSupported());
+  if (!bagsSupported()) openBag->setToolTip("This dor-gui was built without ROS bag support");
   auto* demo = action(
       "Open &demo scene", {QKeySequence("Ctrl+D")}, [&w] { w.openDemo(); },
       "The built-in generated street scene", "demo");
   demo->setEnabled(demoAvailable());
   file->addAction(openPair);
   file->addAction(openSequence);
+  file->addAction(openBag);
   file->addAction(demo);
   recent = file->addMenu("Open &recent");
   file->addAction(action(
@@ -238,6 +251,7 @@ WindowActions::WindowActions(MainWindow& w) {
   files->setObjectName("filesToolBar");
   files->addAction(openPair);
   files->addAction(openSequence);
+  files->addAction(openBag);
   files->addAction(demo);
   files->addSeparator();
   files->addAction(previous);

@@ -4,6 +4,9 @@
 #include <QString>
 #include <QStringList>
 #include <optional>
+#include <vector>
+
+#include "dor/ui/BagInput.hpp"
 
 class QWidget;
 
@@ -14,6 +17,10 @@ namespace dor::ui::dialogs {
 // Two point clouds, A then B (one dialog for both, or a second one for B).
 QStringList askPair(QWidget* parent, const QString& folder);
 QString askSequence(QWidget* parent, const QString& folder);
+QString askBag(QWidget* parent, const QString& folder);
+// The bag's scan and pose topics, starting from `initial`.
+std::optional<BagChoice> askBagTopics(QWidget* parent, const QString& file,
+                                      const std::vector<BagTopic>& topics, const BagChoice& initial);
 QString askOpenJson(QWidget* parent, const QString& title, const QString& folder);
 QString askLabels(QWidget* parent, const QString& title, const QString& folder);
 // A file to write; `suffix` is added when the name has none.

@@ -12,6 +12,7 @@
 
 #include "dor/core/Inputs.hpp"
 #include "dor/core/Params.hpp"
+#include "dor/ui/BagInput.hpp"
 #include "dor/ui/Camera.hpp"
 #include "dor/ui/ColourMaps.hpp"
 #include "dor/ui/GroundTruth.hpp"
@@ -64,7 +65,15 @@ class MainWindow : public QMainWindow {
   // `labelsA`/`labelsB` are ground truth files (SemanticKITTI .label).
   void openDemo();
   void openPair(const QString& a, const QString& b);
-  void openSequence(const QString& dir, int indexA = 0);
+  // `gap` 0: the gap of the sequence shown last.
+  void openSequence(const QString& dir, int indexA = 0, int gap = 0);
+  // A ROS bag's scans, stepped through as a sequence.
+  void openBag(const BagChoice& bag, int indexA = 0, int gap = 0);
+  // Asks for the scan and pose topics of a bag (preset to the last choice), then opens it.
+  void askBagTopics(const QString& file);
+  // The input of a `dor clean` output folder (its clean.json) with that run's parameters and
+  // gap, from its first scan: each pair shows what the run did to its first scan.
+  void openCleanedRun(const QString& dir);
   void openInputs(const dor::InputSpec& spec, const QString& labelsA = {}, const QString& labelsB = {});
   // Shows a pair made elsewhere (tests, bench); `truth` may be null.
   void setPair(std::shared_ptr<const dor::FramePair> pair, const QString& description,
@@ -74,7 +83,8 @@ class MainWindow : public QMainWindow {
   // Returns false (and changes nothing) for a gap the open sequence does not allow.
   bool setSequenceGap(int gap);
   // The one handler of dropped (and dialog-chosen) files: two clouds open as a pair, a folder
-  // as a sequence, a .json as parameters (or hand decisions, by its content).
+  // as a sequence (a dor clean output folder as its run), a .bag through its topics, a .json as
+  // parameters (or hand decisions, by its content).
   void handleFiles(const QStringList& paths);
   // Loads the shown input again with another B-to-A alignment.
   void setAlign(dor::InputSpec::Align align);

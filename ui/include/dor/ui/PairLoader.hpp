@@ -9,7 +9,7 @@
 #include <string>
 
 #include "dor/core/Inputs.hpp"
-#include "dor/core/Kitti.hpp"
+#include "dor/ui/BagInput.hpp"
 #include "dor/ui/GroundTruth.hpp"
 
 namespace dor {
@@ -39,8 +39,11 @@ class PairLoader : public QObject {
 
   // `labelsA`/`labelsB`: ground truth files; without them a sequence's labels/ are used.
   void open(const dor::InputSpec& spec, const QString& labelsA = {}, const QString& labelsB = {});
-  // A sequence folder from scan `indexA` with the current gap, shrunk to what the sequence allows.
-  void openSequence(const QString& dir, std::size_t indexA);
+  // A sequence folder from scan `indexA` with `gap` (0: the current gap), shrunk to what the
+  // sequence allows.
+  void openSequence(const QString& dir, std::size_t indexA, int gap = 0);
+  // A bag's scans, the same way; the bag is read in the background too.
+  void openBag(const BagChoice& bag, std::size_t indexA, int gap = 0);
   void openDemo();
   // The same input again with another alignment (the window's alignment choice).
   void setAlign(dor::InputSpec::Align align);
@@ -60,7 +63,10 @@ class PairLoader : public QObject {
   int gap() const { return gap_; }
   // The largest gap the open sequence allows (scans - 1), 0 without a sequence.
   int maxGap() const;
-  const std::optional<dor::KittiSequence>& sequence() const { return sequence_; }
+  // The sequence stepped through (a KITTI folder or a bag), null for a pair of files.
+  const std::shared_ptr<const dor::ScanSequence>& sequence() const { return sequence_; }
+  // The bag and topics shown, when it was opened as one (openBag).
+  const std::optional<BagChoice>& bag() const { return bag_; }
   std::size_t index() const { return index_; }
   // The description of what is loaded (or loading) now.
   const dor::InputSpec& spec() const { return spec_; }
@@ -79,13 +85,15 @@ class PairLoader : public QObject {
   // What is shown (the last pair loaded) ...
   dor::InputSpec spec_;
   QString labelsA_, labelsB_;
-  std::optional<dor::KittiSequence> sequence_;
+  std::shared_ptr<const dor::ScanSequence> sequence_;
+  std::optional<BagChoice> bag_;
   std::size_t index_ = 0;
   int gap_ = 1;
   bool demo_ = false;
   // ... and the newest request, loading while busy_.
   dor::InputSpec pendingSpec_;
   QString pendingLabelsA_, pendingLabelsB_;
+  std::optional<BagChoice> pendingBag_;  // opened unless pendingSpec_ has the sequence already
   bool pendingDemo_ = false;
   dor::AlignParams alignParams_;
   bool busy_ = false;

@@ -21,6 +21,10 @@ constexpr const char* kPointSize = "view/pointSize";
 constexpr const char* kColourMode = "view/colourMode";
 constexpr const char* kLinkCameras = "view/linkCameras";
 constexpr const char* kSequenceGap = "sequence/gap";
+// The bag opened last and its topics, offered first when that bag is opened again.
+constexpr const char* kBagFile = "bag/file";
+constexpr const char* kBagTopic = "bag/topic";
+constexpr const char* kBagPoseTopic = "bag/poseTopic";
 constexpr const char* kScreenshotWidth = "export/screenshotWidth";
 constexpr const char* kScreenshotHeight = "export/screenshotHeight";
 
