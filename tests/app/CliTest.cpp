@@ -1,6 +1,7 @@
 // The `dor` command line, run as a user runs it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -166,6 +167,20 @@ TEST(Cli, RunAppliesSavedHandDecisions) {
   bool byHand = false;
   for (const auto& c : report["clusters"]) byHand |= c["reason"] == "kept by hand";
   EXPECT_TRUE(byHand);
+}
+
+// Each frame's resolution is estimated from its points: no preset forces one.
+TEST(Cli, EveryShippedPresetLoadsAndLeavesTheResolutionToTheData) {
+  std::vector<std::string> names;
+  for (const auto& p : dor::listPresets()) {
+    names.push_back(p.name);
+    const auto params = dor::loadPreset(p.name);
+    EXPECT_TRUE(params.validate().empty()) << p.name;
+    EXPECT_EQ(params.change.visibility.image_azimuth_deg, 0.0) << p.name;
+    EXPECT_EQ(params.change.visibility.image_elevation_deg, 0.0) << p.name;
+  }
+  for (const char* name : {"paper-faithful", "hdl-64e", "vlp-16", "vlp-32c", "dual-vlp-32c", "os1-128"})
+    EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
 }
 
 TEST(Cli, APresetSetsItsKeysAndParamsApplyOverIt) {

@@ -431,11 +431,10 @@ TEST_F(Daily, ParameterChangesAreUndoneOnTheSameStack) {
   EXPECT_DOUBLE_EQ(window_->params().decision.evidence.vacated_share, 0.0);
   // A preset is one step too.
   ASSERT_TRUE(shown([&] { window_->applyPreset("vlp-16"); }));
-  EXPECT_DOUBLE_EQ(window_->params().change.visibility.image_elevation_deg, 2.0);
+  EXPECT_EQ(window_->params().cluster.min_size, 5);
   EXPECT_DOUBLE_EQ(window_->params().decision.evidence.vacated_share, 0.5);  // over the defaults
   ASSERT_TRUE(shown([&] { window_->undoStack()->undo(); }));
-  EXPECT_DOUBLE_EQ(window_->params().change.visibility.image_elevation_deg,
-                   dor::PipelineParams{}.change.visibility.image_elevation_deg);
+  EXPECT_EQ(window_->params().cluster.min_size, dor::PipelineParams{}.cluster.min_size);
   EXPECT_DOUBLE_EQ(window_->params().decision.evidence.vacated_share, 0.0);
 }
 
