@@ -31,7 +31,7 @@ add_library(dor_ui STATIC
   src/HelpOverlay.cpp
   src/GroundTruth.cpp
   src/PairLoader.cpp
-  src/BagInput.cpp
+  src/DatasetInputs.cpp
   src/HandDecisionModel.cpp
   src/ParamsCommand.cpp
   src/ViewController.cpp

@@ -60,3 +60,7 @@ foreach(screen 1280x720 1366x768 1920x1080)
   set_tests_properties(gui_layout_${screen} PROPERTIES LABELS gui TIMEOUT 600 RUN_SERIAL TRUE
     ENVIRONMENT "DOR_TEST_SCREEN=${screen}")
 endforeach()
+
+# What cmake --install lays out (no display needed).
+add_test(NAME install_layout COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(install_layout PROPERTIES LABELS gui)

@@ -15,7 +15,7 @@
 #include "TestUtil.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/PointCloudIO.hpp"
-#include "dor/ui/BagInput.hpp"
+#include "dor/ui/DatasetInputs.hpp"
 #include "dor/ui/LiveRunner.hpp"
 #include "dor/ui/MainWindow.hpp"
 #include "dor/ui/PairLoader.hpp"
@@ -113,6 +113,41 @@ TEST(BagChoice, OffersTheBusiestCloudTopicAndTfUnlessChosenBefore) {
   EXPECT_EQ(odometryOnly.poseTopic, "/odom");
   EXPECT_EQ(defaultBagChoice("d.bag", {topics[1]}).poseTopic, "");
   EXPECT_EQ(defaultBagChoice("e.bag", {topics[0]}).topic, "");
+}
+
+TEST(CleanedRun, ReadsTheInputParametersAndRangeOfARun) {
+  QTemporaryDir dir;
+  const auto write = [&](const std::string& text) {
+    std::ofstream(dir.filePath("clean.json").toStdString()) << text;
+  };
+  EXPECT_FALSE(isCleanedRun(dir.path()));
+  write(R"({"input": {"bag": "/d/drive.bag", "topic": "/points", "pose_topic": "/odom"}, "first": 3,
+            "last": 9, "gap": 2, "map_voxel": 0.1, "parameters": {"cluster": {"tolerance": 0.4}}})");
+  ASSERT_TRUE(isCleanedRun(dir.path()));
+  const auto run = readCleanedRun(dir.path());
+  EXPECT_TRUE(run.kitti.isEmpty());
+  EXPECT_EQ(run.bag.file, "/d/drive.bag");
+  EXPECT_EQ(run.bag.topic, "/points");
+  EXPECT_EQ(run.bag.poseTopic, "/odom");
+  EXPECT_EQ(run.first, 3);
+  EXPECT_EQ(run.gap, 2);
+  EXPECT_DOUBLE_EQ(run.params.cluster.tolerance, 0.4);
+  const auto problem = [&](const std::string& text) {
+    write(text);
+    try {
+      readCleanedRun(dir.path());
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::string path = dir.filePath("clean.json").toStdString();
+  EXPECT_EQ(problem(R"({"input": {}, "first": 0, "gap": 1, "parameters": {}})"),
+            path + ": names no input (kitti or bag)");
+  EXPECT_NE(problem(R"({"input": {"kitti": "/s"}, "first": 0, "gap": 1, "parameters": {"nope": 1}})")
+                .find(path + ": "),
+            std::string::npos);
+  EXPECT_EQ(problem("{").rfind(path + ": not valid JSON", 0), 0u);
 }
 
 TEST_F(Dataset, ABagOpensThroughItsTopicsAndStepsLikeASequence) {

@@ -36,9 +36,9 @@
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/Presets.hpp"
 #include "dor/core/Report.hpp"
-#include "dor/ui/BagInput.hpp"
 #include "dor/ui/ClusterDetails.hpp"
 #include "dor/ui/ClusterPanel.hpp"
+#include "dor/ui/DatasetInputs.hpp"
 #include "dor/ui/Dialogs.hpp"
 #include "dor/ui/HandDecisionModel.hpp"
 #include "dor/ui/HelpOverlay.hpp"
@@ -284,32 +284,18 @@ void MainWindow::askBagTopics(const QString& file) {
 
 void MainWindow::openCleanedRun(const QString& dir) {
   attempt([&] {
-    const std::string config = QDir(dir).filePath("clean.json").toStdString();
-    nlohmann::json run;
-    std::ifstream in(config);
-    try {
-      run = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(config + ": not valid JSON (" + e.what() + ")");
-    }
     // The run's parameters (one undoable step) and its first pair at its gap: each pair then
     // shows what dor clean did to its first scan.
-    const auto& input = run.value("input", nlohmann::json::object());
-    const auto params = dor::paramsFromJson(run.value("parameters", nlohmann::json::object()));
-    const int gap = run.value("gap", 1), first = run.value("first", 0);
-    if (!input.contains("kitti") && !input.contains("bag"))
-      throw std::runtime_error(config + ": names no input (kitti or bag)");
-    setParams(params);
-    if (input.contains("kitti")) {
-      openSequence(QString::fromStdString(input.at("kitti").get<std::string>()), first, gap);
-    } else {
-      openBag({QString::fromStdString(input.at("bag").get<std::string>()),
-               QString::fromStdString(input.value("topic", "")),
-               QString::fromStdString(input.value("pose_topic", ""))},
-              first, gap);
-    }
-    note("the dor clean run in " + dir + ": its input from scan " + QString::number(first) + ", gap " +
-         QString::number(gap) + ", its parameters");
+    const CleanedRun run = readCleanedRun(dir);
+    setParams(run.params);
+    if (!run.kitti.isEmpty())
+      openSequence(run.kitti, run.first, run.gap);
+    else
+      openBag(run.bag, run.first, run.gap);
+    note(QString("the dor clean run in %1: its input from scan %2, gap %3, its parameters")
+             .arg(dir)
+             .arg(run.first)
+             .arg(run.gap));
   });
 }
 
@@ -442,7 +428,7 @@ void MainWindow::updateSequenceControls() {
 void MainWindow::handleFiles(const QStringList& paths) {
   if (paths.isEmpty()) return;
   if (paths.size() == 1 && QFileInfo(paths.front()).isDir()) {
-    if (QFileInfo::exists(QDir(paths.front()).filePath("clean.json")))
+    if (isCleanedRun(paths.front()))
       openCleanedRun(paths.front());
     else
       openSequence(paths.front());

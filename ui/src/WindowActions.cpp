@@ -16,8 +16,8 @@
 #include <QToolBar>
 #include <QUndoStack>
 
-#include "dor/ui/BagInput.hpp"
 #include "dor/ui/ClusterPanel.hpp"
+#include "dor/ui/DatasetInputs.hpp"
 #include "dor/ui/DemoScene.hpp"
 #include "dor/ui/Dialogs.hpp"
 #include "dor/ui/HelpOverlay.hpp"

@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "dor/ui/BagInput.hpp"
+#include "dor/ui/DatasetInputs.hpp"
 
 class QWidget;
 

@@ -12,9 +12,9 @@
 
 #include "dor/core/Inputs.hpp"
 #include "dor/core/Params.hpp"
-#include "dor/ui/BagInput.hpp"
 #include "dor/ui/Camera.hpp"
 #include "dor/ui/ColourMaps.hpp"
+#include "dor/ui/DatasetInputs.hpp"
 #include "dor/ui/GroundTruth.hpp"
 #include "dor/ui/RecentFiles.hpp"
 #include "dor/ui/ViewScene.hpp"

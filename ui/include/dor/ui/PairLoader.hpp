@@ -9,7 +9,7 @@
 #include <string>
 
 #include "dor/core/Inputs.hpp"
-#include "dor/ui/BagInput.hpp"
+#include "dor/ui/DatasetInputs.hpp"
 #include "dor/ui/GroundTruth.hpp"
 
 namespace dor {

@@ -4,9 +4,11 @@
 #include <memory>
 #include <vector>
 
+#include "dor/core/Params.hpp"
 #include "dor/core/ScanSequence.hpp"
 
-// ROS 1 bags as the window opens them (dor_bag, when dor was built with it).
+// Whole datasets as the window opens them: ROS 1 bags (dor_bag, when dor was built with it)
+// and the output folders of `dor clean`.
 namespace dor::ui {
 
 // The scans of `topic` (sensor_msgs/PointCloud2), posed by `poseTopic` (nav_msgs/Odometry or
@@ -32,5 +34,17 @@ BagChoice defaultBagChoice(const QString& file, const std::vector<BagTopic>& top
                            const BagChoice& previous = {});
 bool isCloudTopic(const BagTopic& topic);
 bool isPoseTopic(const BagTopic& topic);
+
+// What a `dor clean` output folder's clean.json says of its run: the input (a KITTI folder, or
+// a bag and its topics), the parameters, the first scan and the gap.
+struct CleanedRun {
+  QString kitti;
+  BagChoice bag;  // when kitti is empty
+  dor::PipelineParams params;
+  int first = 0, gap = 1;
+};
+// Throws std::runtime_error "<dir>/clean.json: <problem>".
+CleanedRun readCleanedRun(const QString& dir);
+bool isCleanedRun(const QString& dir);
 
 }  // namespace dor::ui

@@ -1,6 +1,10 @@
-#include "dor/ui/BagInput.hpp"
+#include "dor/ui/DatasetInputs.hpp"
 
+#include <QDir>
+#include <QFileInfo>
 #include <algorithm>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #ifdef DOR_HAVE_BAG
@@ -83,6 +87,38 @@ BagChoice defaultBagChoice(const QString& file, const std::vector<BagTopic>& top
     if (odometry != topics.end()) choice.poseTopic = odometry->name;
   }
   return choice;
+}
+
+bool isCleanedRun(const QString& dir) {
+  return QFileInfo(QDir(dir).filePath("clean.json")).isFile();
+}
+
+CleanedRun readCleanedRun(const QString& dir) {
+  const std::string path = QDir(dir).filePath("clean.json").toStdString();
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  CleanedRun run;
+  try {
+    const auto json = nlohmann::json::parse(in);
+    const auto& input = json.at("input");
+    run.params = dor::paramsFromJson(json.at("parameters"));
+    run.first = json.at("first").get<int>();
+    run.gap = json.at("gap").get<int>();
+    if (input.contains("kitti")) {
+      run.kitti = QString::fromStdString(input.at("kitti").get<std::string>());
+    } else if (input.contains("bag")) {
+      run.bag = {QString::fromStdString(input.at("bag").get<std::string>()),
+                 QString::fromStdString(input.value("topic", "")),
+                 QString::fromStdString(input.value("pose_topic", ""))};
+    } else {
+      throw std::runtime_error("names no input (kitti or bag)");
+    }
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(path + ": not valid JSON (" + e.what() + ")");
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  return run;
 }
 
 }  // namespace dor::ui
