@@ -4,6 +4,7 @@ add_executable(dor
   dor/EvalCommand.cpp
   dor/ParamsCommand.cpp
   dor/InputOptions.cpp
+  dor/ParamOptions.cpp
   dor/SequenceOptions.cpp
   dor/CleanCommand.cpp
   dor/Interrupt.cpp

@@ -20,6 +20,7 @@ add_library(dor_core STATIC
   src/Growth.cpp
   src/ScanSequence.cpp
   src/VoxelMap.cpp
+  src/MapVisibility.cpp
   src/SequenceCleaner.cpp
   src/MapEvaluation.cpp
 )

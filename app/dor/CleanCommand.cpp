@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "Commands.hpp"
+#include "ParamOptions.hpp"
 #include "SequenceOptions.hpp"
 #include "dor/core/SequenceCleaner.hpp"
 
@@ -16,12 +17,20 @@ namespace {
 
 struct CleanArgs {
   SequenceOptions input;
-  std::string out, merge, paramsFile, shard = "0/1";
+  ParamOptions parameters;
+  std::string out, merge, shard = "0/1";
   std::size_t from = 0;
   std::optional<std::size_t> to;
   std::size_t gap = 1;
   double mapVoxel = 0.1;
-  std::optional<double> mapVote;
+  std::optional<double> mapVote, mapSeenThrough;  // defaults: dor::MergeOptions
+
+  dor::MergeOptions mergeOptions() const {
+    dor::MergeOptions m;
+    if (mapVote) m.map_vote = *mapVote;
+    if (mapSeenThrough) m.map_seen_through = *mapSeenThrough;
+    return m;
+  }
 };
 
 std::string clockTime(double seconds) {
@@ -83,11 +92,12 @@ void merge(const std::string& out, const CleanArgs& args) {
   const auto options = dor::readCleanOptions(out);
   const auto input = SequenceOptions::fromJson(options.input);
   std::cerr << "dor clean: merging scans " << options.first << "-" << options.last << " into the maps\n";
-  const auto summary = dor::mergeCleanedSequence(input.open(), out, {args.mapVote});
+  const auto summary = dor::mergeCleanedSequence(input.open(), out, args.mergeOptions());
   for (const auto& w : summary.warnings) std::cerr << "dor clean: warning: " << w << "\n";
   std::cout << "dor clean: merged " << summary.scans << " scans: map.pcd " << summary.map_points
-            << " points, dynamic_map.pcd " << summary.dynamic_map_points << " points, report.json in " << out
-            << "\n";
+            << " points (" << summary.voted_out << " voxels voted out, " << summary.seen_through
+            << " seen through), dynamic_map.pcd " << summary.dynamic_map_points << " points, report.json in "
+            << out << "\n";
 }
 
 void run(const CleanArgs& args) {
@@ -99,16 +109,17 @@ void run(const CleanArgs& args) {
   }
   const auto sequence = args.input.open();
   if (args.out.empty()) throw std::runtime_error("--out OUT is required");
-  const auto params = args.paramsFile.empty() ? dor::PipelineParams{} : dor::loadParamsFile(args.paramsFile);
+  const auto params = args.parameters.params();
   dor::CleanOptions options;
   options.first = args.from;
   if (args.to) options.last = *args.to;
   options.gap = args.gap;
   options.map_voxel = args.mapVoxel;
   options.shard = dor::parseShard(args.shard);
-  if (options.shard.count > 1 && args.mapVote)
+  if (options.shard.count > 1 && (args.mapVote || args.mapSeenThrough))
     throw std::runtime_error(
-        "--map-vote shapes the map, which the merge builds: give it to dor clean --merge");
+        "--map-vote and --map-seen-through shape the map, which the merge builds: give them to dor clean "
+        "--merge");
   options.input = args.input.toJson();
 
   ProgressPrinter progress;
@@ -144,12 +155,18 @@ void addCleanCommand(CLI::App& app) {
   cmd->add_option("--to", args->to, "last scan (index, inclusive; default: the last)");
   cmd->add_option("--gap", args->gap, "clean each scan against the one this many scans later")
       ->capture_default_str();
-  cmd->add_option("--params", args->paramsFile, "parameter JSON (see `dor params`)");
+  args->parameters.addTo(*cmd);
   cmd->add_option("--map-voxel", args->mapVoxel, "voxel edge of map.pcd and dynamic_map.pcd (m)")
       ->capture_default_str();
+  const dor::MergeOptions defaults;
   cmd->add_option("--map-vote", args->mapVote,
                   "leave out of map.pcd the voxels where at least this share of the points, over all "
-                  "scans, were removed (0-1; default: keep every scan's static points)");
+                  "scans, were removed (0-1, 0: off)")
+      ->default_str(std::to_string(defaults.map_vote).substr(0, 3));
+  cmd->add_option("--map-seen-through", args->mapSeenThrough,
+                  "leave out of map.pcd the voxels that at least two scans, and this share of those that "
+                  "looked at them, saw through (0-1, 0: off)")
+      ->default_str(std::to_string(defaults.map_seen_through).substr(0, 3));
   cmd->add_option("--shard", args->shard, "K/N: clean every N-th scan from the K-th (then --merge)")
       ->capture_default_str();
   cmd->add_option("--merge", args->merge,

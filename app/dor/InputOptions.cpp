@@ -3,8 +3,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "dor/core/Presets.hpp"
-
 void InputOptions::addTo(CLI::App& app) {
   app.add_option("--a", spec.a, "frame A (t1): .bin, .pcd or .ply");
   app.add_option("--b", spec.b, "frame B (t2): .bin, .pcd or .ply");
@@ -14,11 +12,7 @@ void InputOptions::addTo(CLI::App& app) {
   app.add_option("--pose-b-to-a", spec.pose_b_to_a,
                  "text file with the 3x4 or 4x4 row-major transform that maps B into A");
   app.add_option("--sensor-origin", sensorOrigin, "sensor origin X,Y,Z (m) in each frame's coordinates");
-  app.add_option("--params", paramsFile, "parameter JSON (see `dor params`); applies over --preset");
-  std::string names;
-  for (const auto& p : dor::listPresets()) names += (names.empty() ? "" : ", ") + p.name;
-  app.add_option("--preset", preset,
-                 "parameter preset by name (" + (names.empty() ? std::string("none found") : names) + ")");
+  parameters.addTo(app);
   app.add_option("--imu", spec.imu, "IMU CSV (time,wx,wy,wz,vx,vy,vz) integrated into the B-to-A transform");
   app.add_option("--time-a", timeA, "time of frame A (s), for --imu");
   app.add_option("--time-b", timeB, "time of frame B (s), for --imu");
@@ -69,9 +63,4 @@ dor::InputSpec InputOptions::resolve() const {
     out.sensor_origin = Eigen::Vector3f(x, y, z);
   }
   return out;
-}
-
-dor::PipelineParams InputOptions::params() const {
-  const dor::PipelineParams base = preset.empty() ? dor::PipelineParams{} : dor::loadPreset(preset);
-  return paramsFile.empty() ? base : dor::loadParamsFile(paramsFile, base);
 }

@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "ParamOptions.hpp"
 #include "SequenceOptions.hpp"
 #include "dor/core/Inputs.hpp"
 #include "dor/core/Params.hpp"
@@ -13,8 +14,7 @@ struct InputOptions {
   dor::InputSpec spec;
   std::vector<std::size_t> pair;  // --pair I J
   std::string sensorOrigin;       // "X,Y,Z"
-  std::string paramsFile;
-  std::string preset;  // a name of dor::listPresets(); --params applies over it
+  ParamOptions parameters;        // --preset, --params
   std::optional<double> timeA, timeB;
   std::string align = "auto";
   std::string viewpoint = "pose";
@@ -23,6 +23,5 @@ struct InputOptions {
   void addTo(CLI::App& app);
   // Checks the combination and fills `spec`; throws std::runtime_error on a bad one.
   dor::InputSpec resolve() const;
-  // The preset (or the defaults) with the parameter file over it.
-  dor::PipelineParams params() const;
+  dor::PipelineParams params() const { return parameters.params(); }
 };

@@ -24,7 +24,7 @@ void addRunCommand(CLI::App& app) {
     InterruptObserver observer(*progress);
     const auto spec = options->resolve();
     dor::refuseOutputsOverInputs(
-        *out, {spec.a, spec.b, spec.pose_b_to_a, spec.imu, options->paramsFile, *overrides});
+        *out, {spec.a, spec.b, spec.pose_b_to_a, spec.imu, options->parameters.paramsFile, *overrides});
     const auto params = options->params();
     const auto decisions =
         overrides->empty() ? dor::HandDecisionFile{} : dor::loadHandDecisionsFile(*overrides);

@@ -5,6 +5,7 @@ add_executable(dor-gui
   main.cpp
   Headless.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../dor/InputOptions.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/../dor/ParamOptions.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/../dor/SequenceOptions.cpp
 )
 target_include_directories(dor-gui PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../dor)

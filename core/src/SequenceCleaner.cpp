@@ -14,6 +14,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "dor/core/MapVisibility.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/VoxelMap.hpp"
 
@@ -216,7 +217,7 @@ void resolveRange(CleanOptions& options, const ScanSequence& sequence) {
 
 nlohmann::json mergedReport(const CleanOptions& options, const PipelineParams& params,
                             const std::vector<ScanRecord>& records, const MergeSummary& merged,
-                            std::optional<double> vote) {
+                            const MergeOptions& merge) {
   nlohmann::json report = configJson(options, params);
   std::size_t labelled[4] = {0, 0, 0, 0};
   std::size_t points = 0, kept = 0, withWarnings = 0;
@@ -247,8 +248,13 @@ nlohmann::json mergedReport(const CleanOptions& options, const PipelineParams& p
                       {"scans_with_warnings", withWarnings},
                       {"stages", stageTimes},
                       {"total_ms", total}};
-  report["map"] = {{"file", "map.pcd"}, {"points", merged.map_points}};
-  if (vote) report["map"]["vote"] = *vote;
+  report["map"] = {{"file", "map.pcd"},
+                   {"points", merged.map_points},
+                   {"vote", merge.map_vote},
+                   {"voted_out", merged.voted_out},
+                   {"seen_through", merge.map_seen_through},
+                   {"seen_through_out", merged.seen_through},
+                   {"sighting_range", merge.sighting_range}};
   report["dynamic_map"] = {{"file", "dynamic_map.pcd"}, {"points", merged.dynamic_map_points}};
   report["warnings"] = merged.warnings;
   report["scans"] = scans;
@@ -395,8 +401,10 @@ PipelineParams readCleanParams(const std::string& out) {
 
 MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& sequence, const std::string& out,
                                   const MergeOptions& merge) {
-  if (merge.map_vote && !(*merge.map_vote > 0 && *merge.map_vote <= 1))
-    throw std::invalid_argument("--map-vote must lie in (0, 1], not " + std::to_string(*merge.map_vote));
+  for (const auto& [name, share] :
+       {std::pair{"--map-vote", merge.map_vote}, std::pair{"--map-seen-through", merge.map_seen_through}})
+    if (!(share >= 0 && share <= 1))
+      throw std::invalid_argument(std::string(name) + " must lie in [0, 1], not " + std::to_string(share));
   const Layout layout{out};
   const CleanOptions options = readCleanOptions(out);
   const PipelineParams params = readCleanParams(out);
@@ -459,11 +467,24 @@ MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& seq
               staticMap.add(*split.kept, split.toMap);
               dynamicMap.add(*split.removed, split.toMap);
             }));
-    const auto voted = [&](const VoxelKey& voxel, std::uint32_t kept) {
+    const auto notVotedOut = [&](const VoxelKey& voxel, std::uint32_t kept) {
       const double removed = dynamicMap.count(voxel);
-      return removed < *merge.map_vote * (removed + kept);
+      return !(merge.map_vote > 0 && removed >= merge.map_vote * (removed + kept));
     };
-    const auto staticCloud = merge.map_vote ? staticMap.cloud(voted) : staticMap.cloud();
+    auto staticCloud = staticMap.cloud(notVotedOut);
+    summary.voted_out = staticMap.size() - staticCloud->size();
+    if (merge.map_seen_through > 0) {
+      const auto sightings = countSightings(*staticCloud, *sequence, options.first, options.last,
+                                            params.change, merge.sighting_range);
+      auto seen = std::make_shared<Cloud>();
+      for (std::size_t i = 0; i < staticCloud->size(); ++i) {
+        const double through = sightings[i].through, at = sightings[i].at;
+        if (through < 2 || through < merge.map_seen_through * (through + at))
+          seen->push_back((*staticCloud)[i]);
+      }
+      summary.seen_through = staticCloud->size() - seen->size();
+      staticCloud = seen;
+    }
     const auto dynamicCloud = dynamicMap.cloud();
     writePcd((layout.out / "map.pcd").string(), *staticCloud);
     writePcd((layout.out / "dynamic_map.pcd").string(), *dynamicCloud);
@@ -474,7 +495,7 @@ MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& seq
                                ": no pose for every scan; map.pcd and dynamic_map.pcd need them and were "
                                "not written");
   }
-  writeJson(layout.out / "report.json", mergedReport(options, params, records, summary, merge.map_vote));
+  writeJson(layout.out / "report.json", mergedReport(options, params, records, summary, merge));
   return summary;
 }
 

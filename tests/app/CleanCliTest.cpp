@@ -19,6 +19,7 @@
 #include "../sim/SimTestUtil.hpp"
 #include "CliTestUtil.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/core/Presets.hpp"
 #include "dor/sim/KittiWriter.hpp"
 #ifdef DOR_HAVE_BAG
 #include "../bag/BagWriter.hpp"
@@ -164,8 +165,10 @@ TEST(Clean, BadInputsExitTwoNamingTheProblem) {
       {"clean --merge " + out.str() + "/none", "/none/clean.json: cannot open"},
       {"clean --merge " + out.str() + " --kitti " + d.sequence, "--merge OUT takes no input or --out"},
       {"eval --map " + out.str() + "/none", "/none/clean.json: cannot open"},
-      {"clean" + sequence + " --shard 1/4 --map-vote 0.1", "give it to dor clean --merge"},
-      {"clean --merge " + d.cleaned + " --map-vote 0", "--map-vote must lie in (0, 1]"},
+      {"clean" + sequence + " --shard 1/4 --map-vote 0.1", "give them to dor clean --merge"},
+      {"clean --merge " + d.cleaned + " --map-vote 1.5", "--map-vote must lie in [0, 1]"},
+      {"clean --merge " + d.cleaned + " --map-seen-through -1", "--map-seen-through must lie in [0, 1]"},
+      {"clean" + sequence + " --preset no-such-sensor", "no preset 'no-such-sensor'"},
   };
   for (const auto& [args, message] : cases) {
     const auto r = runDor(args);
@@ -173,6 +176,20 @@ TEST(Clean, BadInputsExitTwoNamingTheProblem) {
     EXPECT_NE(r.out.find(message), std::string::npos) << args << "\n" << r.out;
   }
   EXPECT_FALSE(fs::exists(fs::path(d.sequence) / "clean.json"));
+}
+
+TEST(Clean, APresetAndParamsOverItAreWhatTheScansAreCleanedWith) {
+  const auto& d = drive();
+  SimTempDir out("clean_preset");
+  std::ofstream(out.path() / "p.json") << R"({"cluster": {"tolerance": 0.4}})";
+  const auto r = runDor("clean --kitti " + d.sequence + " --to 1 --preset paper-faithful --params " +
+                        (out.path() / "p.json").string() + " --out " + out.str() + "/clean");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto config = nlohmann::json::parse(readBytes(out.path() / "clean" / "clean.json"));
+  const auto expected = dor::loadParamsFile(out.path() / "p.json", dor::loadPreset("paper-faithful"));
+  EXPECT_EQ(config["parameters"], dor::toJson(expected));
+  EXPECT_FALSE(expected.change.visibility.enabled);
+  EXPECT_DOUBLE_EQ(expected.cluster.tolerance, 0.4);
 }
 
 TEST(Clean, EvalScoresTheMapAsTheDynamicMapBenchmarkDoes) {
@@ -186,22 +203,35 @@ TEST(Clean, EvalScoresTheMapAsTheDynamicMapBenchmarkDoes) {
                                            "([0-9.]+)  AA ([0-9.]+)")))
       << r.out;
   const double sa = std::stod(m[1]), da = std::stod(m[2]);
+  // The issue's bar, with the defaults.
   EXPECT_GE(sa, 99.5) << r.out;
-  EXPECT_GT(da, 0.0) << r.out;
+  EXPECT_GE(da, 98.0) << r.out;
   EXPECT_NEAR(std::stod(m[3]), std::sqrt(sa * da), 0.01);
   EXPECT_NE(r.out.find("per scan (mean of 40; DA of the 40 with dynamic points): SA "), std::string::npos)
       << r.out;
   // Without --kitti the sequence comes from clean.json.
   EXPECT_EQ(runDor("eval --map " + d.cleaned).out, r.out);
 
-  // A map merged with a vote holds fewer of the points the scans removed elsewhere.
-  SimTempDir voted("clean_voted");
-  fs::copy(d.cleaned, voted.path(), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
-  ASSERT_EQ(runDor("clean --merge " + voted.str() + " --map-vote 0.1").code, 0);
-  const auto v = runDor("eval --map " + voted.str());
-  ASSERT_TRUE(std::regex_search(v.out, m, std::regex("SA ([0-9.]+)  DA ([0-9.]+)"))) << v.out;
-  EXPECT_GE(std::stod(m[1]), 99.5) << v.out;
-  EXPECT_GT(std::stod(m[2]), da) << v.out;
+  // Every scan's static points, without the map's own judgement: the objects missed in a few
+  // scans leave their trail (the scans' removals decide alone).
+  SimTempDir plain("clean_plain");
+  fs::copy(d.cleaned, plain.path(), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  const auto merged = runDor("clean --merge " + plain.str() + " --map-vote 0 --map-seen-through 0");
+  ASSERT_EQ(merged.code, 0) << merged.out;
+  EXPECT_NE(merged.out.find("(0 voxels voted out, 0 seen through)"), std::string::npos) << merged.out;
+  const auto p = runDor("eval --map " + plain.str());
+  ASSERT_TRUE(std::regex_search(p.out, m, std::regex("SA ([0-9.]+)  DA ([0-9.]+)"))) << p.out;
+  EXPECT_GE(std::stod(m[1]), sa) << p.out;
+  EXPECT_LT(std::stod(m[2]), da - 20) << p.out;
+  // Each rule alone takes part of the trail.
+  for (const char* rule : {" --map-vote 0", " --map-seen-through 0"}) {
+    ASSERT_EQ(runDor("clean --merge " + plain.str() + rule).code, 0);
+    const auto one = runDor("eval --map " + plain.str());
+    ASSERT_TRUE(std::regex_search(one.out, m, std::regex("SA ([0-9.]+)  DA ([0-9.]+)"))) << one.out;
+    EXPECT_GE(std::stod(m[1]), 99.5) << rule << one.out;
+    EXPECT_GT(std::stod(m[2]), 90.0) << rule << one.out;
+    EXPECT_LT(std::stod(m[2]), da) << rule << one.out;
+  }
 }
 
 #ifdef DOR_HAVE_BAG

@@ -11,6 +11,7 @@
 #include "../sim/SimTestUtil.hpp"
 #include "CleanTestUtil.hpp"
 #include "dor/core/MapEvaluation.hpp"
+#include "dor/core/MapVisibility.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/VoxelMap.hpp"
 #include "dor/sim/KittiWriter.hpp"
@@ -64,6 +65,14 @@ TEST(SequenceCleaner, ParsesShards) {
     EXPECT_THROW(parseShard(bad), std::invalid_argument) << bad;
 }
 
+// Every scan's static points, without the map's own judgement of its voxels.
+MergeOptions everyStaticPoint() {
+  MergeOptions merge;
+  merge.map_vote = 0;
+  merge.map_seen_through = 0;
+  return merge;
+}
+
 TEST(SequenceCleaner, WritesEveryScanAndTheMapsInTheFirstScansFrame) {
   TempDir out("clean_all");
   const auto sequence = openKittiScans(sequenceDir());
@@ -80,7 +89,7 @@ TEST(SequenceCleaner, WritesEveryScanAndTheMapsInTheFirstScansFrame) {
     EXPECT_EQ(readKittiBin((out.path() / "velodyne" / (r.name + ".bin")).string()).size(),
               scan.size() - r.labelled[static_cast<int>(PointLabel::Dynamic)]);
   }
-  const auto merged = mergeCleanedSequence(sequence, out.str());
+  const auto merged = mergeCleanedSequence(sequence, out.str(), everyStaticPoint());
   EXPECT_TRUE(merged.warnings.empty());
   const Frame map = readPcd((out.path() / "map.pcd").string());
   const Frame dynamicMap = readPcd((out.path() / "dynamic_map.pcd").string());
@@ -111,7 +120,7 @@ TEST(SequenceCleaner, TheMapIsInTheFrameOfTheRangesFirstScan) {
   ASSERT_EQ(summary.records.size(), 3u);
   EXPECT_EQ(summary.records.front().name, "000002");
   EXPECT_EQ(summary.records.back().neighbour, 5u);  // the sequence goes on past the range
-  mergeCleanedSequence(sequence, out.str());
+  mergeCleanedSequence(sequence, out.str(), everyStaticPoint());
   const VoxelMap grid(0.1);
   std::unordered_set<VoxelKey, VoxelKeyHash> occupied;
   const Frame map = readPcd((out.path() / "map.pcd").string());
@@ -233,11 +242,40 @@ TEST(SequenceCleaner, ABadScanFailsNamingItAndTheOthersAreKept) {
   EXPECT_FALSE(fs::exists(out.path() / "reports" / "000002.json"));
 }
 
+// A point in the air is seen through by the scans that look past it at the road; a point of
+// scan 0's road is seen there.
+TEST(MapVisibility, ScansSeeThroughEmptyPlacesAndSeeSurfacesThere) {
+  const auto sequence = openKittiScans(sequenceDir());
+  const Frame first = sequence->readScan(0);
+  Cloud map;
+  Point air;
+  air.x = first.sensor_origin.x() + 12, air.y = first.sensor_origin.y(),
+  air.z = first.sensor_origin.z() - 0.8f;
+  map.push_back(air);
+  for (const auto& p : *first.cloud) {  // the first road point about 10 m ahead
+    const Eigen::Vector3f d = p.getVector3fMap() - first.sensor_origin;
+    if (d.x() > 9.5f && d.x() < 10.5f && std::abs(d.y()) < 0.5f && d.z() < -1.4f) {
+      map.push_back(p);
+      break;
+    }
+  }
+  ASSERT_EQ(map.size(), 2u);
+  const auto sightings = countSightings(map, *sequence, 0, 7, PipelineParams{}.change, 50);
+  ASSERT_EQ(sightings.size(), 2u);
+  EXPECT_GE(sightings[0].through, 4u);
+  EXPECT_EQ(sightings[0].at, 0u);
+  EXPECT_GE(sightings[1].at, 4u);
+  EXPECT_EQ(sightings[1].through, 0u);
+  // Farther than the range from every scan: no sighting.
+  const auto far = countSightings(map, *sequence, 0, 7, PipelineParams{}.change, 1);
+  EXPECT_EQ(far[0].through + far[0].at + far[1].through + far[1].at, 0u);
+}
+
 TEST(MapEvaluation, ScoresTheMapAndEachScan) {
   const auto sequence = openKittiScans(sequenceDir());
   TempDir out("clean_eval");
   cleanSequence(sequence, PipelineParams{}, CleanOptions{}, out.str());
-  const auto merged = mergeCleanedSequence(sequence, out.str());
+  const auto merged = mergeCleanedSequence(sequence, out.str(), everyStaticPoint());
   const auto e = evaluateCleanedSequence(sequence, out.str());
   ASSERT_EQ(e.scans.size(), 8u);
   std::size_t points = 0;
@@ -249,16 +287,33 @@ TEST(MapEvaluation, ScoresTheMapAndEachScan) {
   EXPECT_NEAR(e.map.aa, std::sqrt(e.map.sa * e.map.da), 1e-9);
   EXPECT_EQ(e.scans_with_dynamic, 8u);
 
-  // Voting leaves out the voxels that most scans saw something removed in: fewer dynamic points
-  // stay on the map, a few static ones go with them.
-  const auto voted = mergeCleanedSequence(sequence, out.str(), {0.1});
-  const auto withVote = evaluateCleanedSequence(sequence, out.str());
-  EXPECT_LT(voted.map_points, merged.map_points);
-  EXPECT_GT(withVote.map.da, e.map.da + 5) << e.map.da;
-  EXPECT_GT(withVote.map.sa, 99.0);
-  EXPECT_LE(withVote.map.sa, e.map.sa);
-  EXPECT_EQ(nlohmann::json::parse(readBytes(out.path() / "report.json"))["map"]["vote"], 0.1);
-  EXPECT_THROW(mergeCleanedSequence(sequence, out.str(), {1.5}), std::invalid_argument);
+  // Each rule of the map's judgement leaves out the voxels of objects that scans missed: those
+  // where other scans removed points, and those that other scans saw through. Fewer dynamic
+  // points stay on the map, a few static ones go with them.
+  MergeOptions voteOnly = everyStaticPoint(), seenThroughOnly = everyStaticPoint();
+  voteOnly.map_vote = 0.1;
+  seenThroughOnly.map_seen_through = 0.5;
+  for (const auto& rule : {voteOnly, seenThroughOnly}) {
+    const auto judged = mergeCleanedSequence(sequence, out.str(), rule);
+    const auto score = evaluateCleanedSequence(sequence, out.str());
+    EXPECT_LT(judged.map_points, merged.map_points);
+    EXPECT_EQ(judged.map_points + judged.voted_out + judged.seen_through, merged.map_points);
+    EXPECT_EQ(judged.voted_out > 0, rule.map_vote > 0);
+    EXPECT_EQ(judged.seen_through > 0, rule.map_seen_through > 0);
+    EXPECT_GT(score.map.da, e.map.da + 5) << e.map.da;
+    EXPECT_GT(score.map.sa, 99.0);
+    EXPECT_LE(score.map.sa, e.map.sa);
+  }
+  const auto both = mergeCleanedSequence(sequence, out.str());  // the defaults: both
+  EXPECT_GT(both.voted_out, 0u);
+  EXPECT_GT(both.seen_through, 0u);
+  const auto map = nlohmann::json::parse(readBytes(out.path() / "report.json"))["map"];
+  EXPECT_EQ(map["vote"], 0.1);
+  EXPECT_EQ(map["seen_through"], 0.5);
+  EXPECT_EQ(map["seen_through_out"], both.seen_through);
+  MergeOptions bad;
+  bad.map_vote = 1.5;
+  EXPECT_THROW(mergeCleanedSequence(sequence, out.str(), bad), std::invalid_argument);
 
   // An empty map keeps nothing: SA 0, DA 100.
   writePcd((out.path() / "map.pcd").string(), Cloud{});

@@ -8,7 +8,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "TestImages.hpp"
+#include "TestPairs.hpp"
 #include "TestUtil.hpp"
+#include "dor/core/Pipeline.hpp"
 #include "dor/ui/ImageStats.hpp"
 
 using namespace dor::ui;
@@ -80,4 +83,34 @@ TEST_F(Headless, RemovedObjectsAreRedOnlyInTheRemovedView) {
         (x >= grid.width / 2 && y >= grid.height / 2 ? redBottomRight : redElsewhere)++;
   EXPECT_GT(redBottomRight, 10);
   EXPECT_EQ(redElsewhere, 0);
+}
+
+// A close call is boxed in violet in the removed view, whichever side it went to.
+TEST(RemovedView, BoxesAmbiguousClustersInViolet) {
+  if (!test::haveDisplay()) GTEST_SKIP() << "needs an X display: run under xvfb-run";
+  const auto pair = test::tinyPair();
+  dor::PipelineResult result;
+  result.a.labels.assign(pair.a.size(), static_cast<std::uint8_t>(dor::PointLabel::Static));
+  result.a.cluster.assign(pair.a.size(), -1);
+  result.b.labels.assign(pair.b.size(), static_cast<std::uint8_t>(dor::PointLabel::Static));
+  result.b.cluster.assign(pair.b.size(), -1);
+  dor::Cluster kept;
+  kept.id = 0;
+  kept.indices = {4, 5, 7};
+  kept.min = Eigen::Vector3f(4, 0.5f, 2);
+  kept.max = Eigen::Vector3f(7, 1.5f, 3.5f);
+  result.clusters.push_back(kept);
+  ViewStyle style;
+  style.legend = false;  // its swatch has the colour too
+  style.title = false;
+  CameraState camera;
+  camera.position = {5.5, -12, 3};
+  camera.focal = {5.5, 1, 2.75};
+  const auto violet = [&] {
+    return test::pixelsOf(renderView(ViewKind::Removed, {&pair, &result}, style, camera, 400, 300),
+                          colours::kAmbiguous);
+  };
+  EXPECT_EQ(violet(), 0);
+  result.clusters[0].ambiguous = true;
+  EXPECT_GT(violet(), 50);
 }

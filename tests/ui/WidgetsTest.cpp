@@ -3,6 +3,7 @@
 
 #include <QAction>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -16,6 +17,7 @@
 #include "dor/core/Pipeline.hpp"
 #include "dor/ui/ClusterDetails.hpp"
 #include "dor/ui/ClusterPanel.hpp"
+#include "dor/ui/ColourMaps.hpp"
 #include "dor/ui/HelpOverlay.hpp"
 #include "dor/ui/ParamPanel.hpp"
 
@@ -168,6 +170,35 @@ TEST(ClusterPanel, TheReasonComesRightAfterTheId) {
   EXPECT_EQ(panel.columnOf("id"), 0);
   EXPECT_EQ(panel.columnOf("reason"), 1);
   EXPECT_EQ(panel.columnOf("decision"), 2);
+}
+
+TEST(ClusterPanel, AnAmbiguousClusterShowsItsSideAndCanBeListedAlone) {
+  auto list = clusters();
+  list[1]["ambiguous"] = true;  // kept, a close call
+  ClusterPanel panel;
+  panel.setClusters(list, {}, -1);
+  const auto* model = panel.table()->model();
+  const int decision = panel.columnOf("decision");
+  auto cell = [&](int row, int role = Qt::DisplayRole) { return model->index(row, decision).data(role); };
+  EXPECT_EQ(cell(0).toString(), "removed");
+  EXPECT_EQ(cell(1).toString(), "kept, ambiguous");
+  const auto violet = colours::kAmbiguous;
+  EXPECT_EQ(cell(1, Qt::ForegroundRole).value<QColor>(), QColor(violet[0], violet[1], violet[2]));
+  EXPECT_NE(cell(0, Qt::ForegroundRole).value<QColor>(), QColor(violet[0], violet[1], violet[2]));
+  EXPECT_TRUE(cell(1, Qt::ToolTipRole).toString().contains("kept side"));
+  EXPECT_TRUE(panel.findChild<QLabel*>("clusterSummary")->text().contains("1 ambiguous"));
+
+  panel.showOnly(ClusterPanel::Shown::Ambiguous);
+  ASSERT_EQ(model->rowCount(), 1);
+  EXPECT_EQ(model->index(0, 0).data().toString(), "1");
+  EXPECT_EQ(panel.findChild<QComboBox*>("clusterFilter")->currentText(), "ambiguous");
+  panel.showOnly(ClusterPanel::Shown::Removed);
+  ASSERT_EQ(model->rowCount(), 1);
+  EXPECT_EQ(model->index(0, 0).data().toString(), "0");
+  panel.showOnly(ClusterPanel::Shown::Kept);
+  EXPECT_EQ(model->rowCount(), 2);
+  panel.showOnly(ClusterPanel::Shown::All);
+  EXPECT_EQ(model->rowCount(), 3);
 }
 
 TEST(ClusterDetails, ShowTheEvidenceAndTheRuleOfEachCue) {

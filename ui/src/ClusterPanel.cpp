@@ -1,7 +1,7 @@
 #include "dor/ui/ClusterPanel.hpp"
 
 #include <QAbstractTableModel>
-#include <QCheckBox>
+#include <QComboBox>
 #include <QFont>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dor/ui/ClusterDetails.hpp"
+#include "dor/ui/ColourMaps.hpp"
 
 namespace dor::ui {
 
@@ -27,6 +28,7 @@ class ClusterModel : public QAbstractTableModel {
   static constexpr int kSortRole = Qt::UserRole;
   static constexpr int kIdRole = Qt::UserRole + 1;
   static constexpr int kDynamicRole = Qt::UserRole + 2;
+  static constexpr int kAmbiguousRole = Qt::UserRole + 3;
 
   void set(const nlohmann::json& clusters, const std::set<int>& overridden) {
     // The why first: the reason right after the id, then the decision.
@@ -41,6 +43,7 @@ class ClusterModel : public QAbstractTableModel {
       Row row;
       row.id = c.value("id", -1);
       row.dynamic = c.value("decision", std::string()) == "dynamic";
+      row.ambiguous = c.value("ambiguous", false);
       row.manual = overridden.count(row.id) > 0;
       for (const auto& k : keys_) {
         if (!c.contains(k)) {
@@ -48,7 +51,7 @@ class ClusterModel : public QAbstractTableModel {
           row.sort.push_back({});
           continue;
         }
-        row.text.push_back(format(k, c.at(k)));
+        row.text.push_back(k == "decision" ? decisionText(row) : format(k, c.at(k)));
         row.sort.push_back(sortValue(c.at(k)));
       }
       rows_.push_back(std::move(row));
@@ -75,9 +78,13 @@ class ClusterModel : public QAbstractTableModel {
         return row.id;
       case kDynamicRole:
         return row.dynamic;
+      case kAmbiguousRole:
+        return row.ambiguous;
       case Qt::ForegroundRole:
-        if (keys_[col] == "decision") return row.dynamic ? QColor(230, 40, 40) : QColor(60, 140, 60);
-        return {};
+        if (keys_[col] != "decision") return {};
+        if (row.ambiguous)
+          return QColor(colours::kAmbiguous[0], colours::kAmbiguous[1], colours::kAmbiguous[2]);
+        return row.dynamic ? QColor(230, 40, 40) : QColor(60, 140, 60);
       case Qt::FontRole: {
         if (!row.manual) return {};
         QFont f;
@@ -85,7 +92,13 @@ class ClusterModel : public QAbstractTableModel {
         return f;
       }
       case Qt::ToolTipRole:
-        return row.manual ? QString("decided by hand; Ctrl+Z undoes") : row.text[col];
+        if (row.manual) return QString("decided by hand; Ctrl+Z undoes");
+        if (row.ambiguous && keys_[col] == "decision")
+          return QString(
+                     "Ambiguous: the cues disagreed, or the score lies near zero; put on the %1 side. "
+                     "Worth a look (the evidence below).")
+              .arg(row.dynamic ? "removed" : "kept");
+        return row.text[col];
       case Qt::TextAlignmentRole:
         return row.sort[col].type() == QVariant::Double ? int(Qt::AlignRight | Qt::AlignVCenter)
                                                         : int(Qt::AlignLeft | Qt::AlignVCenter);
@@ -115,13 +128,22 @@ class ClusterModel : public QAbstractTableModel {
     return static_cast<std::size_t>(
         std::count_if(rows_.begin(), rows_.end(), [](const Row& r) { return r.dynamic; }));
   }
+  std::size_t ambiguousCount() const {
+    return static_cast<std::size_t>(
+        std::count_if(rows_.begin(), rows_.end(), [](const Row& r) { return r.ambiguous; }));
+  }
 
  private:
   struct Row {
     int id = -1;
-    bool dynamic = false, manual = false;
+    bool dynamic = false, ambiguous = false, manual = false;
     std::vector<QVariant> text, sort;
   };
+  // The side it was put on, and whether that was a close call.
+  static QString decisionText(const Row& row) {
+    const QString side = row.dynamic ? "removed" : "kept";
+    return row.ambiguous ? side + ", ambiguous" : side;
+  }
   static QVariant format(const std::string& key, const nlohmann::json& v) {
     if (v.is_array()) {
       QStringList parts;
@@ -132,7 +154,6 @@ class ClusterModel : public QAbstractTableModel {
     }
     if (v.is_string()) {
       const auto s = v.get<std::string>();
-      if (key == "decision") return s == "dynamic" ? "removed" : "kept";
       return QString::fromStdString(s);
     }
     if (v.is_number_integer()) return QString::number(v.get<long long>());
@@ -155,21 +176,32 @@ class ClusterModel : public QAbstractTableModel {
 
 namespace {
 
-class RemovedFilter : public QSortFilterProxyModel {
+class DecisionFilter : public QSortFilterProxyModel {
  public:
   using QSortFilterProxyModel::QSortFilterProxyModel;
-  void setRemovedOnly(bool on) {
-    removedOnly_ = on;
+  void setShown(ClusterPanel::Shown shown) {
+    shown_ = shown;
     invalidateFilter();
   }
 
  protected:
   bool filterAcceptsRow(int row, const QModelIndex& parent) const override {
-    return !removedOnly_ || sourceModel()->index(row, 0, parent).data(ClusterModel::kDynamicRole).toBool();
+    const QModelIndex index = sourceModel()->index(row, 0, parent);
+    switch (shown_) {
+      case ClusterPanel::Shown::All:
+        return true;
+      case ClusterPanel::Shown::Removed:
+        return index.data(ClusterModel::kDynamicRole).toBool();
+      case ClusterPanel::Shown::Kept:
+        return !index.data(ClusterModel::kDynamicRole).toBool();
+      case ClusterPanel::Shown::Ambiguous:
+        return index.data(ClusterModel::kAmbiguousRole).toBool();
+    }
+    return true;
   }
 
  private:
-  bool removedOnly_ = false;
+  ClusterPanel::Shown shown_ = ClusterPanel::Shown::All;
 };
 
 }  // namespace
@@ -177,7 +209,7 @@ class RemovedFilter : public QSortFilterProxyModel {
 ClusterPanel::ClusterPanel(QWidget* parent)
     : QWidget(parent),
       model_(new ClusterModel(this)),
-      proxy_(new RemovedFilter(this)),
+      proxy_(new DecisionFilter(this)),
       table_(new QTableView(this)) {
   proxy_->setSourceModel(model_);
   proxy_->setSortRole(ClusterModel::kSortRole);
@@ -195,11 +227,17 @@ ClusterPanel::ClusterPanel(QWidget* parent)
   table_->setToolTip(
       "Select a cluster to highlight it in every view; double-click or Space flips its decision");
 
-  removedOnly_ = new QCheckBox("removed only", this);
+  shown_ = new QComboBox(this);
+  shown_->setObjectName("clusterFilter");
+  shown_->addItems({"all clusters", "removed", "kept", "ambiguous"});
+  shown_->setToolTip(
+      "Which clusters the list shows. Ambiguous: the cues disagreed or the score lies near zero "
+      "(decision.ambiguity); the decision column names the side each was put on");
   flip_ = new QPushButton("Flip decision", this);
   flip_->setToolTip("Keep a removed cluster or remove a kept one (Space in the table, Ctrl+T)");
   flip_->setEnabled(false);
   summary_ = new QLabel(this);
+  summary_->setObjectName("clusterSummary");
   pointInfo_ = new QLabel("Click a point in a view to inspect it.", this);
   pointInfo_->setWordWrap(true);
   pointInfo_->setTextInteractionFlags(Qt::TextSelectableByMouse);
@@ -209,7 +247,7 @@ ClusterPanel::ClusterPanel(QWidget* parent)
   summary_->setWordWrap(true);
 
   auto* bar = new QHBoxLayout;
-  bar->addWidget(removedOnly_);
+  bar->addWidget(shown_);
   bar->addStretch(1);
   bar->addWidget(flip_);
   // The list above, the selected cluster's evidence below: both stay in view.
@@ -229,10 +267,8 @@ ClusterPanel::ClusterPanel(QWidget* parent)
   layout->addWidget(splitter, 1);
   layout->addWidget(pointInfo_);
 
-  connect(removedOnly_, &QCheckBox::toggled, this, [this](bool on) {
-    static_cast<RemovedFilter*>(proxy_)->setRemovedOnly(on);
-    selectCluster(selected_);
-  });
+  connect(shown_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+          [this](int index) { showOnly(static_cast<Shown>(index)); });
   connect(flip_, &QPushButton::clicked, this, [this] {
     if (selected_ >= 0) emit flipRequested(selected_);
   });
@@ -258,8 +294,12 @@ void ClusterPanel::setClusters(const nlohmann::json& clusters, const std::set<in
   model_->set(clusters, overridden);
   int a = 0, b = 0;
   for (const auto& c : clusters) (c.value("frame", std::string()) == "A" ? a : b)++;
-  summary_->setText(
-      QString("%1 clusters (A %2, B %3), %4 removed").arg(a + b).arg(a).arg(b).arg(model_->dynamicCount()));
+  summary_->setText(QString("%1 clusters (A %2, B %3), %4 removed, %5 ambiguous")
+                        .arg(a + b)
+                        .arg(a)
+                        .arg(b)
+                        .arg(model_->dynamicCount())
+                        .arg(model_->ambiguousCount()));
   // Fitting the columns measures every cell: only when the columns change.
   QStringList columns;
   for (int c = 0; c < model_->columnCount(); ++c)
@@ -303,6 +343,15 @@ bool ClusterPanel::eventFilter(QObject* watched, QEvent* event) {
     return true;
   }
   return QWidget::eventFilter(watched, event);
+}
+
+void ClusterPanel::showOnly(Shown shown) {
+  if (shown_->currentIndex() != static_cast<int>(shown)) {
+    shown_->setCurrentIndex(static_cast<int>(shown));  // comes back here
+    return;
+  }
+  static_cast<DecisionFilter*>(proxy_)->setShown(shown);
+  selectCluster(selected_);
 }
 
 int ClusterPanel::selectedCluster() const {

@@ -447,6 +447,7 @@ std::size_t ViewScene::contentFingerprint(const SceneData& data, const ViewStyle
     if (kind_ == ViewKind::Removed) {
       h.vector(r->a.labels);
       h.vector(r->b.labels);
+      for (const auto& c : r->clusters) h.value(c.ambiguous);
     }
   }
   return h.h;
@@ -598,17 +599,25 @@ bool ViewScene::update(const SceneData& data, const ViewStyle& style) {
       buffer.add(p, c, {0, static_cast<int>(i)});
     }
     addHighlight(0, *a);
-    int objects = 0;
+    int objects = 0, ambiguous = 0;
     for (const auto& c : result->clusters) {
-      if (!c.dynamic) continue;
-      boxes.add(c.min, c.max, c.frame == 0 ? colours::kRemoved : colours::kRemovedInB);
-      objects += c.frame == 0 && c.part_of < 0;  // a part taken in a shadow is not another object
+      // A close call is boxed whichever side it went to: its points say which.
+      if (c.ambiguous) {
+        boxes.add(c.min, c.max, colours::kAmbiguous);
+        ++ambiguous;
+      } else if (c.dynamic) {
+        boxes.add(c.min, c.max, c.frame == 0 ? colours::kRemoved : colours::kRemovedInB);
+      }
+      objects += c.dynamic && c.frame == 0 && c.part_of < 0;  // a part taken in a shadow is no other object
     }
     title += " - " + std::to_string(objects) + (objects == 1 ? " object, " : " objects, ") +
              thousands(removed) + " points of A";
     swatches = {{colours::kStaticScene, "static scene of A"},
                 {colours::kRemoved, "removed from A (box: its extent)"},
                 {colours::kRemovedInB, "box: removed object in B"}};
+    if (ambiguous > 0)
+      swatches.push_back({colours::kAmbiguous, "box: ambiguous, kept or removed as its points show: " +
+                                                   std::to_string(ambiguous)});
   } else if (pair) {
     title += " - waiting for the pipeline";
   }

@@ -88,6 +88,7 @@ CleanSummary cleanSequence(const std::shared_ptr<const ScanSequence>& sequence, 
 struct MergeSummary {
   std::size_t scans = 0;
   std::size_t map_points = 0, dynamic_map_points = 0;
+  std::size_t voted_out = 0, seen_through = 0;  // voxels left out of map.pcd, by each rule
   std::vector<std::string> warnings;
 };
 
@@ -99,16 +100,22 @@ std::optional<Eigen::Matrix4d> scanToMap(const ScanSequence& sequence, std::size
 CleanOptions readCleanOptions(const std::string& out);
 PipelineParams readCleanParams(const std::string& out);
 
+// How the map judges its voxels as a whole, so that an object missed in a few scans leaves no
+// trail where the other scans removed it or saw through it.
 struct MergeOptions {
   // A voxel leaves map.pcd when at least this share of the points that fell in it, over all the
-  // scans, were removed: an object missed in a few scans leaves no trail where the other scans
-  // removed it. (0, 1]; none: map.pcd holds every scan's static points.
-  std::optional<double> map_vote;
+  // scans, were removed. [0, 1]; 0: off.
+  double map_vote = 0.1;
+  // A voxel leaves map.pcd when at least two scans saw through it (see countSightings) and they
+  // are at least this share of the scans that saw through it or saw it there. [0, 1]; 0: off.
+  double map_seen_through = 0.5;
+  double sighting_range = 50;  // m, scans farther from a voxel do not judge it
 };
 
 // Builds map.pcd and dynamic_map.pcd (every scan's static and removed points in the first scan's
-// frame through the sequence's poses, averaged per voxel) and report.json from the per-scan
-// outputs. Throws naming the first scan that is not complete yet.
+// frame through the sequence's poses, averaged per voxel; map.pcd without the voxels that
+// `merge` leaves out) and report.json from the per-scan outputs. Throws naming the first scan
+// that is not complete yet.
 MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& sequence, const std::string& out,
                                   const MergeOptions& merge = {});
 

@@ -5,7 +5,7 @@
 #include <nlohmann/json_fwd.hpp>
 #include <set>
 
-class QCheckBox;
+class QComboBox;
 class QLabel;
 class QPushButton;
 class QSortFilterProxyModel;
@@ -28,6 +28,9 @@ class ClusterPanel : public QWidget {
   // `clusters`: the "clusters" array of dor::makeReport; `overridden`: ids decided by hand;
   // `selected`: the cluster to show selected (-1: none). Emits nothing.
   void setClusters(const nlohmann::json& clusters, const std::set<int>& overridden, int selected);
+  // Which rows the list shows (the filter box above it).
+  enum class Shown { All, Removed, Kept, Ambiguous };
+  void showOnly(Shown shown);
   // -1 clears the selection. Emits clusterSelected unless `notify` is off.
   void selectCluster(int id, bool notify = true);
   int selectedCluster() const;
@@ -52,7 +55,7 @@ class ClusterPanel : public QWidget {
   ClusterModel* model_;
   QSortFilterProxyModel* proxy_;
   QTableView* table_;
-  QCheckBox* removedOnly_;
+  QComboBox* shown_;
   QPushButton* flip_;
   QLabel* summary_;
   QLabel* pointInfo_;

@@ -47,6 +47,7 @@ constexpr Rgb kHighlight = {255, 255, 0};       // the selected cluster
 constexpr Rgb kMarker = {0, 230, 255};          // the picked point
 constexpr Rgb kMissed = {255, 0, 255};          // truly moving, kept
 constexpr Rgb kWronglyRemoved = {255, 160, 0};  // truly static, removed
+constexpr Rgb kAmbiguous = {150, 90, 255};      // a close call, on whichever side (violet)
 constexpr std::array<double, 3> kBackground = {0.09, 0.09, 0.11};
 }  // namespace colours
 
