@@ -31,26 +31,41 @@ using SimTempDir = dor::sim::test::TempDir;
 
 namespace {
 
+// A digest of a cleaned folder's outputs (without their times).
+std::size_t digestOf(const fs::path& dir) {
+  std::string all;
+  for (const auto& [name, bytes] : dor::test::cleanOutputs(dir)) all += name + '\0' + bytes;
+  return std::hash<std::string>{}(all);
+}
+
 // The generated 40-scan drive (a quarter of the density) and one plain run over it, made once
-// per build of dor and shared by the tests (ctest runs each in its own process).
+// per build of dor and shared by the tests (ctest runs each in its own process). The tests
+// compare their own runs with that one, so none may write into it: a merge there with other map
+// options would make every comparison fail. Its digest, kept beside it, tells when one did.
 struct Drive {
   fs::path dir = DOR_TEST_DRIVE;
   std::string sequence = (dir / "seq").string();
   std::string cleaned = (dir / "one").string();
   Run run;
+  std::string modified;  // how the shared run was found changed (it is then made again)
   Drive() {
     fs::create_directories(dir);
     const int lock = ::open((dir / "lock").c_str(), O_CREAT | O_RDWR, 0644);
     flock(lock, LOCK_EX);
     const std::string stamp = std::to_string(fs::last_write_time(DOR_BIN).time_since_epoch().count()) + " " +
                               std::to_string(fs::file_size(DOR_BIN));
-    if (!fs::exists(dir / "stamp") || readBytes(dir / "stamp") != stamp) {
-      for (const char* stale : {"seq", "one", "stamp"}) fs::remove_all(dir / stale);
+    const bool current =
+        fs::exists(dir / "stamp") && readBytes(dir / "stamp") == stamp && fs::exists(dir / "digest");
+    if (current && readBytes(dir / "digest") != std::to_string(digestOf(cleaned)))
+      modified = cleaned + " changed after it was made: a test wrote into the shared run (made again now)";
+    if (!current || !modified.empty()) {
+      for (const char* stale : {"seq", "one", "stamp", "digest"}) fs::remove_all(dir / stale);
       const auto demo = runDor("demo --frames 40 --points-scale 0.25 --out " + sequence);
       if (demo.code != 0) throw std::runtime_error(demo.out);
       const auto first = runDor("clean --kitti " + sequence + " --out " + cleaned);
       std::ofstream(dir / "one.log") << first.out;
       std::ofstream(dir / "one.code") << first.code;
+      std::ofstream(dir / "digest") << (first.code == 0 ? digestOf(cleaned) : 0);
       std::ofstream(dir / "stamp") << stamp;
     }
     run.out = readBytes(dir / "one.log");
@@ -62,6 +77,7 @@ struct Drive {
 
 const Drive& drive() {
   static const Drive d;
+  if (!d.modified.empty()) ADD_FAILURE() << d.modified;
   return d;
 }
 
@@ -152,7 +168,10 @@ TEST(Clean, AKilledRunResumesToTheSameBytes) {
 
 TEST(Clean, BadInputsExitTwoNamingTheProblem) {
   const auto& d = drive();
-  SimTempDir out("clean_bad");
+  SimTempDir out("clean_bad"), merged("clean_bad_merge");
+  // A finished run of its own: a refused merge must leave it as it was.
+  fs::copy(d.cleaned, merged.path(), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  const std::size_t before = digestOf(merged.path());
   const std::string sequence = " --kitti " + d.sequence + " --out " + out.str();
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"clean --kitti " + out.str() + "/none --out " + out.str(), "/none: no such folder"},
@@ -166,8 +185,8 @@ TEST(Clean, BadInputsExitTwoNamingTheProblem) {
       {"clean --merge " + out.str() + " --kitti " + d.sequence, "--merge OUT takes no input or --out"},
       {"eval --map " + out.str() + "/none", "/none/clean.json: cannot open"},
       {"clean" + sequence + " --shard 1/4 --map-vote 0.1", "give them to dor clean --merge"},
-      {"clean --merge " + d.cleaned + " --map-vote 1.5", "--map-vote must lie in [0, 1]"},
-      {"clean --merge " + d.cleaned + " --map-seen-through -1", "--map-seen-through must lie in [0, 1]"},
+      {"clean --merge " + merged.str() + " --map-vote 1.5", "--map-vote must lie in [0, 1]"},
+      {"clean --merge " + merged.str() + " --map-seen-through -1", "--map-seen-through must lie in [0, 1]"},
       {"clean" + sequence + " --preset no-such-sensor", "no preset 'no-such-sensor'"},
   };
   for (const auto& [args, message] : cases) {
@@ -176,6 +195,7 @@ TEST(Clean, BadInputsExitTwoNamingTheProblem) {
     EXPECT_NE(r.out.find(message), std::string::npos) << args << "\n" << r.out;
   }
   EXPECT_FALSE(fs::exists(fs::path(d.sequence) / "clean.json"));
+  EXPECT_EQ(digestOf(merged.path()), before);
 }
 
 TEST(Clean, APresetAndParamsOverItAreWhatTheScansAreCleanedWith) {
@@ -221,16 +241,20 @@ TEST(Clean, EvalScoresTheMapAsTheDynamicMapBenchmarkDoes) {
   EXPECT_NE(merged.out.find("(0 voxels voted out, 0 seen through)"), std::string::npos) << merged.out;
   const auto p = runDor("eval --map " + plain.str());
   ASSERT_TRUE(std::regex_search(p.out, m, std::regex("SA ([0-9.]+)  DA ([0-9.]+)"))) << p.out;
+  const double plainDa = std::stod(m[2]);
   EXPECT_GE(std::stod(m[1]), sa) << p.out;
-  EXPECT_LT(std::stod(m[2]), da - 20) << p.out;
-  // Each rule alone takes part of the trail.
+  EXPECT_LT(plainDa, da - 20) << p.out;
+  // Each rule alone takes a large part of the trail. Together they leave out the voxels that
+  // either does (each voxel is judged on its own by each rule), so the map of both keeps no
+  // more than either: one rule may reach the same DA alone, never a higher one.
   for (const char* rule : {" --map-vote 0", " --map-seen-through 0"}) {
     ASSERT_EQ(runDor("clean --merge " + plain.str() + rule).code, 0);
     const auto one = runDor("eval --map " + plain.str());
     ASSERT_TRUE(std::regex_search(one.out, m, std::regex("SA ([0-9.]+)  DA ([0-9.]+)"))) << one.out;
     EXPECT_GE(std::stod(m[1]), 99.5) << rule << one.out;
-    EXPECT_GT(std::stod(m[2]), 90.0) << rule << one.out;
-    EXPECT_LT(std::stod(m[2]), da) << rule << one.out;
+    EXPECT_GE(std::stod(m[1]), sa) << rule << one.out;
+    EXPECT_GT(std::stod(m[2]), plainDa + 20) << rule << one.out;
+    EXPECT_LE(std::stod(m[2]), da) << rule << one.out;
   }
 }
 
