@@ -17,12 +17,14 @@
 #include <QToolBar>
 #include <QUndoStack>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "TestImages.hpp"
 #include "TestUtil.hpp"
 #include "dor/core/HandDecisions.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/core/Report.hpp"
 #include "dor/ui/ClusterDetails.hpp"
 #include "dor/ui/ClusterPanel.hpp"
 #include "dor/ui/HandDecisionModel.hpp"
@@ -35,6 +37,7 @@
 
 #ifdef DOR_HAVE_SIM
 #include "dor/sim/KittiWriter.hpp"
+#include "dor/sim/Lidar.hpp"
 #include "dor/sim/Sequence.hpp"
 #endif
 
@@ -53,10 +56,7 @@ class Daily : public testing::Test {
   static void SetUpTestSuite() {
 #ifdef DOR_HAVE_SIM
     dir_ = new QTemporaryDir;
-    dor::sim::SceneConfig config;
-    config.frames = 4;
-    config.lidar.points_scale = 0.2;
-    dor::sim::writeKittiSequence(dor::sim::generateSequence(config), dir_->path().toStdString());
+    dor::sim::writeKittiSequence(dor::sim::generateSequence(config()), dir_->path().toStdString());
 #endif
   }
   static void TearDownTestSuite() {
@@ -84,6 +84,14 @@ class Daily : public testing::Test {
   static QString sequence() {
     return dir_->path();
   }
+#ifdef DOR_HAVE_SIM
+  static dor::sim::SceneConfig config() {
+    dor::sim::SceneConfig config;
+    config.frames = 4;
+    config.lidar.points_scale = 0.2;
+    return config;
+  }
+#endif
   static QString scan(int i) {
     return dir_->path() + QString("/velodyne/%1.bin").arg(i, 6, 10, QChar('0'));
   }
@@ -349,6 +357,32 @@ TEST_F(Daily, GroundTruthColoursTheViewsAndScoresLive) {
   EXPECT_NE(window_->scoreText(), before);
   EXPECT_GT(pixelsOf(toImage(window_->viewport(ViewKind::A)->grabImage()), colours::kWronglyRemoved), 0);
   window_->setColourMode(ColourMode::Height);
+}
+
+TEST_F(Daily, EachFramesEstimatedSamplingIsShownAsTheReportGivesIt) {
+#ifdef DOR_HAVE_SIM
+  ASSERT_TRUE(shown([&] { window_->openSequence(sequence(), 0); }));
+  const auto result = window_->result();
+  const QString text = window_->inputPanel()->samplingText();
+  EXPECT_EQ(text,
+            "A: " + resolutionText(result->resolution[0]) + "\nB: " + resolutionText(result->resolution[1]));
+  // What the generator cast: its azimuth step, found again from the points.
+  const double step = 360.0 / dor::sim::azimuthColumns(config().lidar);
+  const auto report = dor::makeReport(*window_->pair(), *result, window_->params());
+  for (const char* frame : {"a", "b"}) {
+    const auto& r = report.at("resolution").at(frame);
+    EXPECT_EQ(r.at("source"), "estimated from the data") << frame;
+    EXPECT_NEAR(r.at("azimuth_deg").get<double>(), step, 0.05 * step) << frame;
+    EXPECT_TRUE(text.contains(QString("azimuth %1°").arg(r.at("azimuth_deg").get<double>(), 0, 'f', 3)))
+        << text.toStdString();
+  }
+  // A value in the parameters wins over the estimate, and the panel says so.
+  ASSERT_TRUE(shown([&] { window_->paramPanel()->setValue("change.visibility.image_azimuth_deg", 0.5); }));
+  EXPECT_TRUE(window_->inputPanel()->samplingText().startsWith("A: azimuth 0.500°"))
+      << window_->inputPanel()->samplingText().toStdString();
+  EXPECT_TRUE(window_->inputPanel()->samplingText().contains("parameters"))
+      << window_->inputPanel()->samplingText().toStdString();
+#endif
 }
 
 TEST_F(Daily, TheKittiPairShowsItsTruthAndScore) {

@@ -17,6 +17,7 @@
 #include <QSignalSpy>
 #include <QTableView>
 #include <QTemporaryDir>
+#include <set>
 
 #include "TestUtil.hpp"
 #include "dor/core/Pipeline.hpp"
@@ -96,6 +97,19 @@ TEST(Layout, FreshSettingsFitTheScreenAndKeepEveryViewUsable) {
     EXPECT_FALSE(window.inputPanel()->warningList()->findItems(w, Qt::MatchStartsWith).isEmpty())
         << w.toStdString();
   EXPECT_TRUE(window.inputPanel()->alignBox()->isVisible());
+  // Each frame's sampling, as the run estimated it, drawn on the screen in full.
+  auto* sampling = window.inputPanel()->findChild<QLabel*>("samplingInfo");
+  ASSERT_NE(sampling, nullptr);
+  EXPECT_TRUE(sampling->text().startsWith("A: azimuth ")) << sampling->text().toStdString();
+  EXPECT_TRUE(sampling->text().contains("\nB: azimuth ")) << sampling->text().toStdString();
+  EXPECT_EQ(sampling->visibleRegion(), QRegion(sampling->rect()));
+  const QRect onScreen(sampling->mapToGlobal(QPoint(0, 0)), sampling->size());
+  EXPECT_TRUE(QGuiApplication::primaryScreen()->geometry().contains(onScreen));
+  const QImage drawn = QGuiApplication::primaryScreen()->grabWindow(0).toImage().copy(onScreen);
+  std::set<QRgb> colours;
+  for (int y = 0; y < drawn.height(); ++y)
+    for (int x = 0; x < drawn.width(); ++x) colours.insert(drawn.pixel(x, y));
+  EXPECT_GT(colours.size(), 2u) << "no text drawn where the sampling label lies";
   snapshot("input");
   window.close();
 }

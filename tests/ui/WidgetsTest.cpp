@@ -19,6 +19,7 @@
 #include "dor/ui/ClusterPanel.hpp"
 #include "dor/ui/ColourMaps.hpp"
 #include "dor/ui/HelpOverlay.hpp"
+#include "dor/ui/InputPanel.hpp"
 #include "dor/ui/ParamPanel.hpp"
 
 using namespace dor::ui;
@@ -199,6 +200,23 @@ TEST(ClusterPanel, AnAmbiguousClusterShowsItsSideAndCanBeListedAlone) {
   EXPECT_EQ(model->rowCount(), 2);
   panel.showOnly(ClusterPanel::Shown::All);
   EXPECT_EQ(model->rowCount(), 3);
+}
+
+TEST(InputPanel, ShowsEachFramesSamplingAsTheRunUsedIt) {
+  InputPanel panel;
+  EXPECT_EQ(panel.samplingText(), "");
+  dor::PipelineResult result;
+  result.resolution[0].azimuth_rad = 0.1728 * M_PI / 180;
+  result.resolution[0].beams.assign(64, 0.0);
+  result.resolution[0].source = "estimated from the data";
+  result.resolution[1].azimuth_rad = 0.2 * M_PI / 180;
+  result.resolution[1].elevation_rad = 0.4 * M_PI / 180;
+  result.resolution[1].source = "parameters";
+  panel.showResult(&result);
+  EXPECT_EQ(panel.samplingText(),
+            "A: azimuth 0.173°, 64 beams (estimated from the data)\n"
+            "B: azimuth 0.200°, rows 0.40° apart (parameters)");
+  EXPECT_TRUE(panel.findChild<QLabel*>("samplingInfo")->toolTip().contains("image_azimuth_deg"));
 }
 
 TEST(ClusterDetails, ShowTheEvidenceAndTheRuleOfEachCue) {

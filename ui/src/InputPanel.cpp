@@ -72,6 +72,7 @@ InputPanel::InputPanel(QWidget* parent)
       align_(new QComboBox(this)),
       transform_(wrapping(this, "transformInfo")),
       shift_(wrapping(this, "backgroundShift")),
+      sampling_(wrapping(this, "samplingInfo")),
       truth_(wrapping(this, "truthInfo")),
       score_(wrapping(this, "truthScore")),
       warnings_(new QListWidget(this)) {
@@ -92,6 +93,12 @@ InputPanel::InputPanel(QWidget* parent)
   form->addRow("alignment", align_);
   form->addRow("B to A", transform_);
   form->addRow("background", shift_);
+  form->addRow("sampling", sampling_);
+  sampling_->setToolTip(
+      "Each frame's angular sampling as the run used it: the step between columns and the beams (or the "
+      "spacing of its rows). It sizes the range image of the visibility evidence and the distance within "
+      "which a tracked point aligns. Estimated from each frame's points unless "
+      "change.visibility.image_azimuth_deg / image_elevation_deg give it; report.json has the same.");
   form->addRow("truth", truth_);
   form->addRow("score", score_);
   auto* layout = new QVBoxLayout(this);
@@ -128,6 +135,7 @@ void InputPanel::showPair(const dor::FramePair* pair, const GroundTruth* truth) 
     transform_->setText(text);
     shift_->setText("after the first run");
   }
+  sampling_->setText(pair ? "after the first run" : "");
   if (!truth || !truth->any()) {
     truth_->setText("none (a sequence's labels/ or a SemanticKITTI .label file)");
   } else {
@@ -145,6 +153,8 @@ void InputPanel::showResult(const dor::PipelineResult* result) {
   if (!result) return;
   shift_->setText(QString("appears to move %1 m between the frames (should be near 0)")
                       .arg(result->background_shift.norm(), 0, 'f', 2));
+  sampling_->setText(QString("A: %1\nB: %2")
+                         .arg(resolutionText(result->resolution[0]), resolutionText(result->resolution[1])));
 }
 
 void InputPanel::showScore(const TruthScore& score) {
@@ -170,6 +180,19 @@ void InputPanel::setWarnings(const QStringList& warnings) {
 
 QString InputPanel::transformText() const {
   return transform_->text();
+}
+
+QString InputPanel::samplingText() const {
+  return sampling_->text();
+}
+
+QString resolutionText(const dor::ScanResolution& r) {
+  constexpr double kDeg = 180 / M_PI;
+  const QString rows = r.beams.empty() ? QString("rows %1° apart").arg(r.elevation_rad * kDeg, 0, 'f', 2)
+                                       : QString("%1 beams").arg(r.beams.size());
+  return QString("azimuth %1°, %2 (%3)")
+      .arg(r.azimuth_rad * kDeg, 0, 'f', 3)
+      .arg(rows, QString::fromStdString(r.source));
 }
 
 QString InputPanel::scoreText() const {

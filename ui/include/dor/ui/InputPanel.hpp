@@ -4,6 +4,7 @@
 #include <QWidget>
 
 #include "dor/core/Inputs.hpp"
+#include "dor/core/ScanResolution.hpp"
 
 class QComboBox;
 class QLabel;
@@ -20,8 +21,9 @@ struct GroundTruth;
 struct TruthScore;
 
 // Where the shown pair comes from and how far to trust it: the B-to-A alignment (the choice,
-// its source, the registration's fitness and residual, the background's apparent shift), the
-// ground truth and its score, and every warning in full.
+// its source, the registration's fitness and residual, the background's apparent shift), each
+// frame's angular sampling as the run used it, the ground truth and its score, and every
+// warning in full.
 class InputPanel : public QWidget {
   Q_OBJECT
  public:
@@ -39,6 +41,7 @@ class InputPanel : public QWidget {
   QComboBox* alignBox() const { return align_; }
   QListWidget* warningList() const { return warnings_; }
   QString transformText() const;
+  QString samplingText() const;
   QString scoreText() const;
 
   // "off", "given", "refine", "register", "auto", as the alignment box and --align name them.
@@ -51,9 +54,14 @@ class InputPanel : public QWidget {
   QComboBox* align_;
   QLabel* transform_;
   QLabel* shift_;
+  QLabel* sampling_;
   QLabel* truth_;
   QLabel* score_;
   QListWidget* warnings_;
 };
+
+// "azimuth 0.17°, 64 beams (estimated from the data)": a frame's sampling, as report.json's
+// "resolution" gives it.
+QString resolutionText(const dor::ScanResolution& resolution);
 
 }  // namespace dor::ui
