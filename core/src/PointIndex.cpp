@@ -81,7 +81,6 @@ const PointIndex::Tree& PointIndex::uniqueTree() const {
       unique_.ids.push_back(points_.ids[keyed[k].second]);
     }
     uniqueTree_ = std::make_unique<Tree>(unique_);
-    hasUnique_ = true;
   });
   return *uniqueTree_;
 }
@@ -105,9 +104,10 @@ PointIndex::Neighbour PointIndex::nearestWithin(const Eigen::Vector3f& p, float 
   }
   NearestWithin result(radius2, true);
   const Points* points = &points_;
-  // Once copies showed, every search goes to the tree without them.
-  if (!hasUnique_) tree_->findNeighbors(result, p.data(), nanoflann::SearchParams());
-  if (hasUnique_ || result.overBudget()) {
+  // Each search starts on the full tree, so that its answer never depends on which searches ran
+  // before it (searches run in parallel); only one among many copies goes on to the other tree.
+  tree_->findNeighbors(result, p.data(), nanoflann::SearchParams());
+  if (result.overBudget()) {
     result = NearestWithin(radius2, false);
     uniqueTree().findNeighbors(result, p.data(), nanoflann::SearchParams());
     points = &unique_;

@@ -1,7 +1,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <atomic>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -15,8 +14,8 @@ namespace dor {
 // dominated; this is a plain k-d tree over a packed copy of the points (a linear search for a
 // few dozen points, a small cluster, where building a tree costs more than it saves).
 // Many copies of one point would make a search near them visit every copy (a tie with each);
-// the first search that takes far longer than any ordinary one builds a second tree holding each
-// point once, and that search and all later ones use it.
+// a search that takes far longer than any ordinary one is redone on a second tree holding each
+// point once (built by the first such search).
 class PointIndex {
  public:
   struct Neighbour {
@@ -56,7 +55,6 @@ class PointIndex {
   mutable std::once_flag uniqueOnce_;
   mutable Points unique_;  // each point once
   mutable std::unique_ptr<Tree> uniqueTree_;
-  mutable std::atomic<bool> hasUnique_{false};
 };
 
 }  // namespace dor
