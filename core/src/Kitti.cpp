@@ -23,9 +23,7 @@ std::vector<Eigen::Matrix4d> readKittiPoses(const std::string& path) {
     const std::string where = path + ":" + std::to_string(lineNo);
     const auto values = parseNumbers(line, where);
     if (values.size() != 12) throw std::runtime_error(where + ": expected 12 numbers (3x4 pose)");
-    Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
-    for (int k = 0; k < 12; ++k) m(k / 4, k % 4) = values[static_cast<std::size_t>(k)];
-    poses.push_back(m);
+    poses.push_back(matrixFromRowMajor(values, where));  // finite, a rotation
   }
   return poses;
 }

@@ -6,6 +6,7 @@
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -162,8 +163,21 @@ PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size, std::size
     else if (key == "POINTS")
       h.points = count(), sawPoints = true;
     else if (key == "VIEWPOINT") {
-      for (std::size_t i = 1; i < words.size(); ++i) h.viewpoint.push_back(std::atof(words[i].c_str()));
+      for (std::size_t i = 1; i < words.size(); ++i) {
+        std::size_t used = 0;
+        double v = NAN;
+        try {
+          v = std::stod(words[i], &used);
+        } catch (...) {
+        }
+        // PCL reads it as floats.
+        if (used != words[i].size() || !(std::abs(v) <= std::numeric_limits<float>::max()))
+          fail(path, "bad VIEWPOINT line in PCD header");
+        h.viewpoint.push_back(v);
+      }
       if (h.viewpoint.size() != 7) fail(path, "bad VIEWPOINT line in PCD header");
+      if (Eigen::Vector4d(h.viewpoint[3], h.viewpoint[4], h.viewpoint[5], h.viewpoint[6]).norm() < 1e-6)
+        fail(path, "bad VIEWPOINT line in PCD header (a zero orientation quaternion)");
     } else if (key == "DATA") {
       if (words.size() != 2) fail(path, "bad DATA line in PCD header");
       h.data = words[1];

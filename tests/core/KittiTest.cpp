@@ -73,6 +73,22 @@ TEST(Kitti, MissingPartsAreNamed) {
   fs::remove_all(dir);
 }
 
+// Poses become the pairs' transforms: one that is no rigid motion is refused, naming its line.
+TEST(Kitti, APoseThatIsNoRigidMotionIsRefused) {
+  const fs::path file = fs::temp_directory_path() / "dor_kitti_poses.txt";
+  for (const std::string pose :
+       {"1 0 0 0 0 1 0 0 0 0 1 nan", "1 0 0 0 0 1 0 0 0 0 1 inf", "2 0 0 0 0 1 0 0 0 0 1 0"}) {
+    writeText(file, "1 0 0 0 0 1 0 0 0 0 1 0\n" + pose + "\n");
+    try {
+      dor::readKittiPoses(file.string());
+      ADD_FAILURE() << pose << " was read";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(file.string() + ":2: ", 0), 0u) << e.what();
+    }
+  }
+  fs::remove(file);
+}
+
 TEST(Kitti, RealSequenceZeroPoses) {
   if (!fs::exists(kSequence))
     GTEST_SKIP() << "no KITTI data at " << kSequence << " (only in the project's workspace)";

@@ -102,6 +102,18 @@ TEST(PointCloudIO, PcdViewpointIsKeptAsSensorPose) {
   EXPECT_NEAR(std::atan2((*frame.viewpoint)(1, 0), (*frame.viewpoint)(0, 0)), 0.5, 1e-5);
 }
 
+// A VIEWPOINT becomes the B-to-A transform: one that is no pose is refused, not used.
+TEST(PointCloudIO, AViewpointThatIsNoPoseIsRefused) {
+  TempDir dir;
+  const std::string head =
+      "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n";
+  for (const std::string viewpoint :
+       {"0 0 nan 1 0 0 0", "0 0 1e300 1 0 0 0", "0 0 0 0 0 0 0", "1 2 3 one 0 0 0"}) {
+    writeBytes(dir.file("vp.pcd"), head + "VIEWPOINT " + viewpoint + "\nPOINTS 1\nDATA ascii\n1 2 3\n");
+    EXPECT_NE(errorOf(dir.file("vp.pcd")).find("vp.pcd: bad VIEWPOINT"), std::string::npos) << viewpoint;
+  }
+}
+
 TEST(PointCloudIO, MalformedPcdFilesAreRejectedNotCrashed) {
   TempDir dir;
   std::mt19937 rng(3);
