@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 #include <tbb/task_arena.h>
@@ -81,7 +80,7 @@ TEST(Lidar, ThreadCountDoesNotChangeTheScan) {
     tbb::task_arena(threads).execute([&] { s = scan(caster, pose, LidarConfig{}, 12345); });
     EXPECT_EQ(s.labels, ref.labels);
     ASSERT_EQ(s.cloud->size(), ref.cloud->size());
-    EXPECT_EQ(std::memcmp(s.cloud->data(), ref.cloud->data(), s.cloud->size() * sizeof(Point)), 0);
+    EXPECT_EQ(test::xyzi(*s.cloud), test::xyzi(*ref.cloud));
   }
 }
 

@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -74,9 +73,7 @@ TEST(Sequence, SameSeedSameFramesDifferentSeedDifferent) {
   ASSERT_EQ(a.frames.size(), b.frames.size());
   for (std::size_t i = 0; i < a.frames.size(); ++i) {
     ASSERT_EQ(a.frames[i].frame.size(), b.frames[i].frame.size());
-    EXPECT_EQ(std::memcmp(a.frames[i].frame.cloud->data(), b.frames[i].frame.cloud->data(),
-                          a.frames[i].frame.size() * sizeof(Point)),
-              0);
+    EXPECT_EQ(test::xyzi(*a.frames[i].frame.cloud), test::xyzi(*b.frames[i].frame.cloud));
     EXPECT_EQ(a.frames[i].labels, b.frames[i].labels);
   }
   EXPECT_NE(a.frames[0].labels, c.frames[0].labels);

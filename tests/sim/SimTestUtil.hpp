@@ -1,6 +1,8 @@
 #pragma once
 
 #include <unistd.h>
+
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -48,6 +50,14 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// The points' coordinates and intensities, in order (a point's padding bytes are unset, so
+// memcmp of two clouds compares garbage).
+inline std::vector<std::array<float, 4>> xyzi(const Cloud& cloud) {
+  std::vector<std::array<float, 4>> values;
+  for (const auto& p : cloud) values.push_back({p.x, p.y, p.z, p.intensity});
+  return values;
+}
 
 inline std::string readBytes(const std::filesystem::path& path) {
   std::ifstream f(path, std::ios::binary);
