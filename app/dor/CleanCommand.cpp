@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "Commands.hpp"
+#include "Interrupt.hpp"
 #include "SequenceOptions.hpp"
 #include "dor/core/SequenceCleaner.hpp"
 
@@ -36,6 +37,12 @@ std::string clockTime(double seconds) {
 class ProgressPrinter final : public dor::CleanObserver {
  public:
   ProgressPrinter() : terminal_(isatty(STDERR_FILENO) != 0), start_(Clock::now()) {}
+
+  bool cancelRequested() const override { return interruptSignal() != 0; }
+  // Ends the bar's line, so that a message after it starts on a line of its own.
+  void endLine() const {
+    if (terminal_) std::cerr << "\n";
+  }
 
   void scanFinished(const dor::ScanRecord& record, bool skipped, std::size_t done,
                     std::size_t total) override {
@@ -117,8 +124,9 @@ void run(const CleanArgs& args) {
   try {
     summary = dor::cleanSequence(sequence, params, options, args.out, &progress);
   } catch (const dor::Cancelled&) {
+    progress.endLine();
     std::cerr << "dor clean: interrupted; the same command resumes where it stopped\n";
-    throw CLI::RuntimeError(130);
+    throw;
   }
   printThroughput(summary, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   for (const auto& r : summary.records)

@@ -19,6 +19,6 @@ gtest_discover_tests(dor_clean_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT
 add_executable(dor_interrupt_tests InterruptTest.cpp)
 target_compile_options(dor_interrupt_tests PRIVATE ${DOR_WARNINGS})
 target_compile_definitions(dor_interrupt_tests PRIVATE DOR_BIN="$<TARGET_FILE:dor>")
-target_link_libraries(dor_interrupt_tests PRIVATE GTest::gtest_main)
+target_link_libraries(dor_interrupt_tests PRIVATE dor_sim nlohmann_json::nlohmann_json GTest::gtest_main)
 add_dependencies(dor_interrupt_tests dor)
 gtest_discover_tests(dor_interrupt_tests DISCOVERY_TIMEOUT 60)

@@ -1,6 +1,7 @@
 // `dor run` killed by SIGINT or SIGTERM at random points, many times: it must end with 130 or
 // 143, leave no temporary file in the output folder and keep the earlier complete outputs, or
-// (when the signal came too late) have written the new ones whole.
+// (when the signal came too late) have written the new ones whole. `dor clean` the same way: it
+// ends at once, leaves complete scans only, and the same command resumes to the same bytes.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -17,6 +18,8 @@
 #include <random>
 #include <sstream>
 #include <thread>
+
+#include "../core/CleanTestUtil.hpp"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -197,5 +200,76 @@ TEST(Interrupt, KilledAtRandomPointsARunLeavesEarlierOutputsOrNewOnesWhole) {
             << " ms after the signal; last stage reached:";
   for (const auto& [stage, n] : endings) std::cout << " " << stage << " " << n << ",";
   std::cout << "\n";
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// Temporaries (see dor::writeFileAtomically) anywhere under `dir`.
+std::vector<std::string> temporariesIn(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const auto& entry : fs::recursive_directory_iterator(dir))
+    if (entry.path().filename().string().find(".tmp") != std::string::npos) found.push_back(entry.path());
+  return found;
+}
+
+}  // namespace
+
+TEST(Interrupt, AnInterruptedCleanEndsAtOnceAndResumesToTheSameBytes) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("dor_interrupt_clean_" + std::to_string(std::random_device{}()));
+  fs::create_directories(dir);
+  const std::string dor = DOR_BIN, seq = (dir / "seq").string();
+  ASSERT_EQ(runToEnd({dor, "demo", "--frames", "12", "--points-scale", "0.25", "--out", seq}), 0);
+  const auto clean = [&](const fs::path& out) {
+    return std::vector<std::string>{dor, "clean", "--kitti", seq, "--out", out.string()};
+  };
+  const auto before = Clock::now();
+  ASSERT_EQ(runToEnd(clean(dir / "whole")), 0);
+  const auto runTime = std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - before);
+
+  // One folder, interrupted again and again; each run gets a little further.
+  const fs::path out = dir / "out";
+  std::mt19937 rng(11);
+  double slowestMs = 0;
+  int interrupted = 0;
+  for (int k = 0; k < 12; ++k) {
+    const int sig = k % 2 ? SIGTERM : SIGINT;
+    Child child(clean(out));
+    const auto at =
+        std::chrono::microseconds(std::uniform_int_distribution<long>(0, runTime.count() / 3)(rng));
+    const auto start = Clock::now();
+    while (Clock::now() - start < at && child.read(1)) {
+    }
+    kill(child.pid, sig);
+    const auto killed = Clock::now();
+    const int status = child.wait(std::chrono::seconds(10));
+    if (status == -1) {
+      kill(child.pid, SIGKILL);
+      child.wait(std::chrono::seconds(10));
+      FAIL() << "kill " << k << ": still running 10 s after the signal\n" << child.stderrText;
+    }
+    slowestMs = std::max(slowestMs, std::chrono::duration<double, std::milli>(Clock::now() - killed).count());
+    if (WIFSIGNALED(status)) {  // before main() took the signals
+      EXPECT_EQ(WTERMSIG(status), sig);
+    } else {
+      const int code = WEXITSTATUS(status);
+      EXPECT_TRUE(code == 128 + sig || code == 0) << "kill " << k << ": exit " << code << "\n"
+                                                  << child.stderrText;
+      interrupted += code == 128 + sig;
+      if (code == 128 + sig && child.stderrText.find("dor clean: interrupted") != std::string::npos) {
+        EXPECT_NE(child.stderrText.find("resumes where it stopped"), std::string::npos) << child.stderrText;
+      }
+    }
+    if (fs::exists(out)) {
+      EXPECT_EQ(temporariesIn(out), std::vector<std::string>{}) << "kill " << k;
+    }
+  }
+  EXPECT_GT(interrupted, 0);
+  const int resumed = runToEnd(clean(out));
+  ASSERT_EQ(resumed, 0);
+  EXPECT_EQ(dor::test::cleanOutputs(out), dor::test::cleanOutputs(dir / "whole"));
+  std::cout << interrupted << " of 12 interrupts of a " << runTime.count() / 1000
+            << " ms clean took effect; slowest exit " << slowestMs << " ms after the signal\n";
   fs::remove_all(dir);
 }
