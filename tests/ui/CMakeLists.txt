@@ -26,6 +26,7 @@ add_executable(dor_ui_gl_tests
   HeadlessTest.cpp
   MainWindowTest.cpp
   DailyUseTest.cpp
+  StormTest.cpp
 )
 # The window on screens of several sizes; each run starts its own Xvfb of that size.
 add_executable(dor_ui_layout_tests TestMain.cpp LayoutTest.cpp)
