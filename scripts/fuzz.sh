@@ -4,7 +4,8 @@
 # Builds them with clang, AddressSanitizer and UndefinedBehaviorSanitizer in FUZZ_BUILD_DIR
 # (default: build-fuzz), seeds them from a generated scene and keeps each target's corpus there
 # between runs. A crash, a leak or an input taking over 10 s fails the script; the reproducer is
-# saved in FUZZ_BUILD_DIR/fuzz/crashes (replay: FUZZ_BUILD_DIR/bin/fuzz_TARGET FILE).
+# saved in FUZZ_BUILD_DIR/fuzz/crashes (replay: FUZZ_BUILD_DIR/bin/fuzz_TARGET FILE) and printed
+# in base64 (base64 -d > FILE).
 set -euo pipefail
 
 time=${1:?usage: scripts/fuzz.sh TIME [TARGET...]}
@@ -27,6 +28,7 @@ fi
 fuzz=$build/fuzz
 "$build/bin/dor_fuzz_seeds" "$fuzz/seeds" >/dev/null
 mkdir -p "$fuzz/crashes" "$fuzz/logs"
+touch "$fuzz/logs/started"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 
@@ -48,18 +50,25 @@ done
 wait
 
 failed=0
-printf '%-10s %12s %8s %8s %8s  %s\n' target executions cov ft corpus result
+printf '%-15s %12s %8s %8s %8s  %s\n' target executions cov ft corpus result
 for t in "${targets[@]}"; do
   if [ "$(cat "$fuzz/logs/$t.rc")" = 0 ]; then result=ok; else result="FAILED, see $fuzz/logs/$t.log"; failed=1; fi
   log=$fuzz/logs/$t.log
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | cut -d' ' -f2)
-  printf '%-10s %12s %8s %8s %8s  %s\n' "$t" "${runs:-?}" "${cov:-?}" "${ft:-?}" \
+  printf '%-15s %12s %8s %8s %8s  %s\n' "$t" "${runs:-?}" "${cov:-?}" "${ft:-?}" \
     "$(find "$fuzz/corpus/$t" -type f | wc -l)" "$result"
 done
 if [ "$failed" -ne 0 ]; then
-  echo "fuzz: reproducers in $fuzz/crashes:" >&2
-  ls -1 "$fuzz/crashes" >&2
+  # The log keeps the reproducers too, for a CI whose folders are gone once it fails.
+  for t in "${targets[@]}"; do
+    [ "$(cat "$fuzz/logs/$t.rc")" = 0 ] || { echo "== fuzz_$t, the end of its log:"; tail -n 60 "$fuzz/logs/$t.log"; } >&2
+  done
+  echo "fuzz: reproducers in $fuzz/crashes (replay: $build/bin/fuzz_TARGET FILE):" >&2
+  find "$fuzz/crashes" -type f -newer "$fuzz/logs/started" | while read -r f; do
+    echo "== $f ($(stat -c %s "$f") bytes), base64:" >&2
+    head -c 65536 "$f" | base64 >&2
+  done
   exit 1
 fi

@@ -1,20 +1,35 @@
-# libFuzzer targets, one per reader or parser (Fuzz.cpp), and the program writing their seed
-# corpora from a generated scene. scripts/fuzz.sh builds and runs them; each runs its seeds and
-# the reproducers of bugs found earlier (regressions/) as a test too.
-set(DOR_FUZZ_TARGETS kitti_bin pcd ply labels poses calib transform params imu)
+# libFuzzer targets, one per reader or parser: Fuzz.cpp is compiled once and each fuzz_NAME
+# binary runs target NAME. dor_fuzz_seeds writes their seed corpora from a generated scene.
+# scripts/fuzz.sh builds and runs them; each runs its seeds and the reproducers of bugs found
+# earlier (regressions/) as a test too.
+set(DOR_FUZZ_TARGETS kitti_bin pcd ply labels poses calib transform params imu hand_decisions clean_config
+  kitti_sequence)
+set(fuzz_libraries dor_core)
+if(TARGET dor_bag)
+  list(APPEND DOR_FUZZ_TARGETS bag)
+  list(APPEND fuzz_libraries dor_bag)
+endif()
+add_library(dor_fuzz_harness OBJECT Fuzz.cpp)
+target_compile_options(dor_fuzz_harness PRIVATE ${DOR_WARNINGS})
+target_link_libraries(dor_fuzz_harness PRIVATE ${fuzz_libraries})
+if(TARGET dor_bag)
+  target_compile_definitions(dor_fuzz_harness PRIVATE DOR_HAVE_BAG)
+endif()
 add_custom_target(dor_fuzzers)
 foreach(name ${DOR_FUZZ_TARGETS})
-  add_executable(fuzz_${name} Fuzz.cpp)
-  target_compile_definitions(fuzz_${name} PRIVATE DOR_FUZZ_TARGET="${name}")
-  target_compile_options(fuzz_${name} PRIVATE ${DOR_WARNINGS} -fsanitize=fuzzer)
+  add_executable(fuzz_${name} $<TARGET_OBJECTS:dor_fuzz_harness>)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
-  target_link_libraries(fuzz_${name} PRIVATE dor_core)
+  target_link_libraries(fuzz_${name} PRIVATE ${fuzz_libraries})
   add_dependencies(dor_fuzzers fuzz_${name})
 endforeach()
 
 add_executable(dor_fuzz_seeds Seeds.cpp)
 target_compile_options(dor_fuzz_seeds PRIVATE ${DOR_WARNINGS})
 target_link_libraries(dor_fuzz_seeds PRIVATE dor_core dor_sim)
+if(TARGET dor_bag)
+  target_link_libraries(dor_fuzz_seeds PRIVATE dor_bag dor_ros)
+  target_compile_definitions(dor_fuzz_seeds PRIVATE DOR_HAVE_BAG)
+endif()
 add_dependencies(dor_fuzzers dor_fuzz_seeds)
 
 if(DOR_BUILD_TESTS)
