@@ -148,6 +148,28 @@ TEST(BagSequence, NamesTheProblem) {
   EXPECT_EQ(unreadable.rfind(notABag + ": not a readable ROS 1 bag", 0), 0u) << unreadable;
 }
 
+// A record length that claims more than the file holds (found by fuzzing: rosbag allocated the
+// 2.3 GB a connection record claimed) and a bag cut short are refused before rosbag reads them.
+TEST(BagSequence, ARecordLongerThanTheFileIsRefusedBeforeItIsRead) {
+  TempDir dir("bag_lengths");
+  const std::string bytes = sim::test::readBytes(bagFile());
+  const std::string lying = (dir.path() / "lying.bag").string();
+  std::string corrupt = bytes;
+  const std::size_t firstRecord = std::string_view("#ROSBAG V2.0\n").size();
+  corrupt.replace(firstRecord, 4, "\xff\xff\xff\x7f");
+  std::ofstream(lying, std::ios::binary) << corrupt;
+  const auto claimed = errorOf([&] { listTopics(lying); });
+  EXPECT_EQ(
+      claimed.rfind(
+          lying + ": not a readable ROS 1 bag (a record's header at byte 13 claims 2147483647 bytes", 0),
+      0u)
+      << claimed;
+  const std::string cut = (dir.path() / "cut.bag").string();
+  std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 3);
+  const auto truncated = errorOf([&] { openBagSequence(cut, "/points"); });
+  EXPECT_EQ(truncated.rfind(cut + ": not a readable ROS 1 bag (", 0), 0u) << truncated;
+}
+
 TEST(BagSequence, RejectsLayoutsItCannotReadNamingTheFields) {
   TempDir dir("bag_layouts");
   const auto readError = [&](const std::function<void(sensor_msgs::PointCloud2&)>& edit) {
