@@ -24,6 +24,11 @@ if(DOR_SANITIZE)
   if(DOR_SANITIZE MATCHES undefined)
     add_compile_options(-fno-sanitize-recover=undefined)
   endif()
+  if(DOR_SANITIZE MATCHES thread)
+    # TBB's headers report their waits to a profiling tool: tests/sanitizers passes those on to
+    # ThreadSanitizer.
+    add_compile_definitions(TBB_USE_PROFILING_TOOLS=2)
+  endif()
 endif()
 if(DOR_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES Clang)

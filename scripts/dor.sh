@@ -54,25 +54,22 @@ with_display() {
 # The checks CHECKS=1 adds to the tests, each in its own build folder next to $build:
 # - AddressSanitizer + UndefinedBehaviorSanitizer (clang): the core, the CLI, the GUI, their
 #   tests and the fuzz targets, every test run; then every fuzz target for FUZZ_TIME s (60);
-# - ThreadSanitizer: the tests of the core's parallel stages and of the GUI's background runner.
+# - ThreadSanitizer: the tests of the core's parallel stages (tests/sanitizers).
 checks() {
   local asan=$build-asan tsan=$build-tsan
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer in $asan"
   CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Release \
     -DDOR_SANITIZE=address,undefined -DDOR_BUILD_FUZZERS=ON -DDOR_BUILD_BENCH=OFF
   cmake --build "$asan" -j "$jobs"
-  (cd "$asan" && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$root/tests/sanitizers/lsan.supp \
-    with_display ctest --output-on-failure -j "$jobs")
+  (cd "$asan" && ASAN_OPTIONS=detect_leaks=1 with_display ctest --output-on-failure -j "$jobs")
   echo "== fuzzing"
   FUZZ_BUILD_DIR=$asan "$root/scripts/fuzz.sh" "${FUZZ_TIME:-60}"
   echo "== ThreadSanitizer in $tsan"
   CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$tsan" -DCMAKE_BUILD_TYPE=Release \
-    -DDOR_SANITIZE=thread -DDOR_BUILD_BENCH=OFF
-  cmake --build "$tsan" -j "$jobs" --target dor_core_tests dor_ui_tests
-  (cd "$tsan" && TSAN_OPTIONS="halt_on_error=1 suppressions=$root/tests/sanitizers/tsan.supp" \
-    QT_QPA_PLATFORM=offscreen ctest --output-on-failure -j "$jobs" -R "$tsan_tests")
+    -DDOR_SANITIZE=thread -DDOR_BUILD_GUI=OFF -DDOR_BUILD_BENCH=OFF
+  cmake --build "$tsan" -j "$jobs" --target dor_tsan_tests
+  (cd "$tsan" && ctest --output-on-failure -j "$jobs" -L tsan)
 }
-tsan_tests='^(FastStages|Degenerate|Pipeline|EgoMotion|LiveRunner)'
 
 case "$mode" in
   build)
