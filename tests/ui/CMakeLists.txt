@@ -27,6 +27,7 @@ add_executable(dor_ui_gl_tests
   MainWindowTest.cpp
   DailyUseTest.cpp
   DatasetTest.cpp
+  StormTest.cpp
 )
 # The window on screens of several sizes; each run starts its own Xvfb of that size.
 add_executable(dor_ui_layout_tests TestMain.cpp LayoutTest.cpp)
