@@ -64,10 +64,12 @@ const Drive& drive() {
   return d;
 }
 
+// Complete files: a temporary of a write in progress (dor::writeFileAtomically) is none.
 std::size_t countFiles(const fs::path& dir) {
   std::error_code ec;
   std::size_t n = 0;
-  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); ++it) ++n;
+  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); ++it)
+    n += it->path().filename().string().find(".tmp") == std::string::npos;
   return n;
 }
 

@@ -114,6 +114,21 @@ TEST(Cli, AnOutputThatIsAnInputIsRefusedBeforeTheRun) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir / "out"), fs::directory_iterator()), 2);
 }
 
+// Frames whose points all lie on one line: every plane RANSAC samples is collinear, and PCL
+// prints "[pcl::SampleConsensusModelPlane::isSampleGood] Sample points too similar or collinear!"
+// for each one unless dor silences it.
+TEST(Cli, PclsConsoleMessagesDoNotReachTheUser) {
+  TempDir dir;
+  dor::Cloud line;
+  for (int i = 0; i < 3000; ++i) line.push_back(dor::Point{0.01f * i, 0, -1.7f, 0.1f});
+  dor::writeKittiBin(dir / "a.bin", line);
+  dor::writeKittiBin(dir / "b.bin", line);
+  const auto r = runDor("run --a " + (dir / "a.bin") + " --b " + (dir / "b.bin") + " --out " + (dir / "out") +
+                        " --align off");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("[pcl::"), std::string::npos) << r.out;
+}
+
 TEST(Cli, EmptyAndOversizedFramesExitTwoNamingTheFile) {
   TempDir dir;
   writePair(dir);
