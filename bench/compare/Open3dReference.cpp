@@ -36,14 +36,6 @@ Open3dFrame select(const Open3dFrame& f, const std::vector<std::size_t>& keep) {
   return out;
 }
 
-template <typename F>
-void timed(std::vector<StageTime>& stages, const char* name, F&& f) {
-  const auto start = std::chrono::steady_clock::now();
-  f();
-  stages.push_back(
-      {name, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
-}
-
 }  // namespace
 
 MethodResult runOpen3dReference(const FramePair& pair, const PipelineParams& params) {

@@ -35,14 +35,6 @@ struct PclFrame {
   std::vector<char> changed;
 };
 
-template <typename F>
-void timed(std::vector<StageTime>& stages, const char* name, F&& f) {
-  const auto start = std::chrono::steady_clock::now();
-  f();
-  stages.push_back(
-      {name, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
-}
-
 }  // namespace
 
 MethodResult runPclReference(const FramePair& pair, const PipelineParams& params) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -39,5 +40,14 @@ MethodResult runOpen3dReference(const FramePair& pair, const PipelineParams& par
 // dynamic when the share of its points marked in `changed` reaches vacated_share.
 bool clusterChanged(const std::vector<int>& members, const std::vector<char>& changed,
                     const EvidenceParams& params);
+
+// Runs `f` and appends its wall time to `stages` as `name`.
+template <typename F>
+void timed(std::vector<StageTime>& stages, const char* name, F&& f) {
+  const auto start = std::chrono::steady_clock::now();
+  f();
+  stages.push_back(
+      {name, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()});
+}
 
 }  // namespace dor::bench
