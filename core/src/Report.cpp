@@ -40,6 +40,8 @@ nlohmann::json cuesJson(const std::vector<Cue>& cues) {
   return out;
 }
 
+}  // namespace
+
 nlohmann::json resolutionJson(const ScanResolution& r) {
   constexpr double kDeg = 180 / M_PI;
   nlohmann::json beams = nlohmann::json::array();
@@ -49,8 +51,6 @@ nlohmann::json resolutionJson(const ScanResolution& r) {
           {"beams_deg", beams},
           {"source", r.source}};
 }
-
-}  // namespace
 
 nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, const PipelineParams& params) {
   nlohmann::json report;

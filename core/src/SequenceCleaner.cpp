@@ -16,6 +16,7 @@
 
 #include "dor/core/MapVisibility.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/core/Report.hpp"
 #include "dor/core/VoxelMap.hpp"
 
 namespace dor {
@@ -52,6 +53,7 @@ nlohmann::json toJson(const ScanRecord& r) {
           {"clusters", r.clusters},
           {"dynamic_clusters", r.dynamic_clusters},
           {"transform_source", r.transform_source},
+          {"resolution", r.resolution},
           {"stages", stages},
           {"total_ms", r.totalMs()},
           {"warnings", r.warnings}};
@@ -68,6 +70,7 @@ ScanRecord recordFromJson(const nlohmann::json& j) {
   r.clusters = j.at("clusters").get<int>();
   r.dynamic_clusters = j.at("dynamic_clusters").get<int>();
   r.transform_source = j.at("transform_source").get<std::string>();
+  r.resolution = j.value("resolution", nlohmann::json::object());
   for (const auto& s : j.at("stages")) {
     StageStats stage;
     stage.name = s.at("name").get<std::string>();
@@ -168,6 +171,8 @@ ScanRecord cleanScan(const std::shared_ptr<const ScanSequence>& sequence, const 
   record.clusters = static_cast<int>(result.clusters.size());
   for (const auto& c : result.clusters) record.dynamic_clusters += c.dynamic && c.frame == 0;
   record.transform_source = pair.transform.source;
+  record.resolution = {{"scan", resolutionJson(result.resolution[0])},
+                       {"neighbour", resolutionJson(result.resolution[1])}};
   record.warnings = pair.warnings;
   record.warnings.insert(record.warnings.end(), result.warnings.begin(), result.warnings.end());
   for (const auto& path : {layout.velodyne(record.name), layout.labels(record.name)})

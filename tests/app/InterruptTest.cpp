@@ -98,6 +98,20 @@ struct Child {
     }
     return status;
   }
+  // Sends `sig` and waits up to 10 s for the exit: its status, or -1 when it had to be killed.
+  // `slowestMs` keeps the longest time from a signal to an exit.
+  int interrupt(int sig, double& slowestMs) {
+    kill(pid, sig);
+    const auto sent = Clock::now();
+    const int status = wait(std::chrono::seconds(10));
+    if (status == -1) {
+      kill(pid, SIGKILL);
+      wait(std::chrono::seconds(10));
+      return -1;
+    }
+    slowestMs = std::max(slowestMs, std::chrono::duration<double, std::milli>(Clock::now() - sent).count());
+    return status;
+  }
 };
 
 int runToEnd(const std::vector<std::string>& args) {
@@ -159,15 +173,8 @@ TEST(Interrupt, KilledAtRandomPointsARunLeavesEarlierOutputsOrNewOnesWhole) {
           std::chrono::microseconds(std::uniform_int_distribution<int>(0, 20000)(rng)));
     }
     const bool started = child.stderrText.find("dor: reading") != std::string::npos;
-    kill(child.pid, sig);
-    const auto killed = Clock::now();
-    const int status = child.wait(std::chrono::seconds(10));
-    if (status == -1) {
-      kill(child.pid, SIGKILL);
-      child.wait(std::chrono::seconds(10));
-      FAIL() << "kill " << k << ": still running 10 s after the signal\n" << child.stderrText;
-    }
-    slowestMs = std::max(slowestMs, std::chrono::duration<double, std::milli>(Clock::now() - killed).count());
+    const int status = child.interrupt(sig, slowestMs);
+    if (status == -1) FAIL() << "kill " << k << ": still running 10 s after the signal\n" << child.stderrText;
 
     // Killed before main() could take the signal (while loading) it died of it, never later.
     if (WIFSIGNALED(status)) {
@@ -241,15 +248,8 @@ TEST(Interrupt, AnInterruptedCleanEndsAtOnceAndResumesToTheSameBytes) {
     const auto start = Clock::now();
     while (Clock::now() - start < at && child.read(1)) {
     }
-    kill(child.pid, sig);
-    const auto killed = Clock::now();
-    const int status = child.wait(std::chrono::seconds(10));
-    if (status == -1) {
-      kill(child.pid, SIGKILL);
-      child.wait(std::chrono::seconds(10));
-      FAIL() << "kill " << k << ": still running 10 s after the signal\n" << child.stderrText;
-    }
-    slowestMs = std::max(slowestMs, std::chrono::duration<double, std::milli>(Clock::now() - killed).count());
+    const int status = child.interrupt(sig, slowestMs);
+    if (status == -1) FAIL() << "kill " << k << ": still running 10 s after the signal\n" << child.stderrText;
     if (WIFSIGNALED(status)) {  // before main() took the signals
       EXPECT_EQ(WTERMSIG(status), sig);
     } else {

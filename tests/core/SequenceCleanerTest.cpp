@@ -13,6 +13,7 @@
 #include "dor/core/MapEvaluation.hpp"
 #include "dor/core/MapVisibility.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/core/Report.hpp"
 #include "dor/core/VoxelMap.hpp"
 #include "dor/sim/KittiWriter.hpp"
 
@@ -108,6 +109,17 @@ TEST(SequenceCleaner, WritesEveryScanAndTheMapsInTheFirstScansFrame) {
   EXPECT_EQ(report["totals"]["scans"], 8);
   EXPECT_EQ(report["scans"].size(), 8u);
   EXPECT_EQ(report["map"]["points"], map.size());
+  // Each scan's sampling, as dor run's report.json gives it for the same pair.
+  InputSpec spec;
+  spec.sequence = sequence;
+  spec.index_a = 3;
+  spec.index_b = 4;
+  const auto pair = loadFramePair(spec);
+  const auto result = runPipeline(pair, PipelineParams{});
+  const auto& record = report["scans"][3]["resolution"];
+  EXPECT_EQ(record["scan"], resolutionJson(result.resolution[0]));
+  EXPECT_EQ(record["neighbour"], resolutionJson(result.resolution[1]));
+  EXPECT_GT(record["scan"]["beams_deg"].size(), 10u);
 }
 
 TEST(SequenceCleaner, TheMapIsInTheFrameOfTheRangesFirstScan) {

@@ -21,6 +21,7 @@
 
 #include "TestImages.hpp"
 #include "TestUtil.hpp"
+#include "WindowFixture.hpp"
 #include "dor/core/HandDecisions.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/PointCloudIO.hpp"
@@ -66,20 +67,12 @@ class Daily : public testing::Test {
   void SetUp() override {
     if (!test::haveDisplay()) GTEST_SKIP() << "needs an X display: run under xvfb-run";
     if (!dir_) GTEST_SKIP() << "built without the scene generator";
-    window_ = std::make_unique<MainWindow>();
-    window_->setErrorDialogsEnabled(false);
-    window_->resize(1400, 900);
-    window_->show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
+    window_ = test::openTestWindow();
+    ASSERT_TRUE(window_);
     window_->runner()->setDebounceMs(0);
   }
   void TearDown() override {
-    if (!window_) return;
-    test::waitUntil([&] { return !window_->busy(); });
-    // No prompt: the tests decide by hand and need not save.
-    window_->handDecisions()->saveUnsaved(tmp_.path());
-    window_->close();
-    window_.reset();
+    test::closeTestWindow(window_, tmp_.path());  // the tests decide by hand and need not save
   }
   static QString sequence() {
     return dir_->path();

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "TestUtil.hpp"
+#include "WindowFixture.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/ui/DatasetInputs.hpp"
@@ -55,19 +56,13 @@ class Dataset : public testing::Test {
   void SetUp() override {
     if (!test::haveDisplay()) GTEST_SKIP() << "needs an X display: run under xvfb-run";
     if (!dir_) GTEST_SKIP() << "built without the scene generator";
-    window_ = std::make_unique<MainWindow>();
-    window_->setErrorDialogsEnabled(false);
-    window_->resize(1400, 900);
-    window_->show();
-    ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
+    window_ = test::openTestWindow();
+    ASSERT_TRUE(window_);
     window_->runner()->setDebounceMs(0);
     window_->loader()->setGap(1);  // not the gap an earlier test left in the settings
   }
   void TearDown() override {
-    if (!window_) return;
-    test::waitUntil([&] { return !window_->busy(); });
-    window_->close();
-    window_.reset();
+    test::closeTestWindow(window_);
   }
   static QString kitti() {
     return dir_->filePath("seq");

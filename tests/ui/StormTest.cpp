@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "TestUtil.hpp"
+#include "WindowFixture.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/ui/ClusterPanel.hpp"
 #include "dor/ui/HandDecisionModel.hpp"
@@ -92,24 +93,12 @@ class Storm : public testing::Test {
   void SetUp() override {
     if (!test::haveDisplay()) GTEST_SKIP() << "needs an X display: run under xvfb-run";
     if (!dir_) GTEST_SKIP() << "built without the scene generator";
-    window_ = newWindow();
+    window_ = test::openTestWindow();
+    ASSERT_TRUE(window_);
     ASSERT_TRUE(shown(*window_, [&] { window_->openSequence(sequence(), 0); }));
   }
   void TearDown() override {
-    if (!window_) return;
-    test::waitUntil([&] { return !window_->busy(); });
-    window_->handDecisions()->saveUnsaved(tmp_.path());  // no question on closing
-    window_->close();
-    window_.reset();
-  }
-
-  static std::unique_ptr<MainWindow> newWindow() {
-    auto window = std::make_unique<MainWindow>();
-    window->setErrorDialogsEnabled(false);
-    window->resize(1400, 900);
-    window->show();
-    EXPECT_TRUE(QTest::qWaitForWindowExposed(window.get()));
-    return window;
+    test::closeTestWindow(window_, tmp_.path());
   }
   static QString sequence() {
     return dir_->filePath("seq");
@@ -233,11 +222,16 @@ TEST_F(Storm, FiveHundredChangesInFlightEndOnWhatAFreshRunShows) {
     EXPECT_EQ(bytesOf(gui + "/" + file), bytesOf(cli + "/" + file)) << file << " differs from dor run's";
 
   // And its views and cluster list are those of a fresh window given the same state.
-  auto fresh = newWindow();
+  auto fresh = test::openTestWindow();
+  ASSERT_TRUE(fresh);
   ASSERT_TRUE(shown(*fresh, [&] { fresh->openInputs(spec); }));
   ASSERT_TRUE(shown(*fresh, [&] { fresh->setParams(window_->params()); }));
   ASSERT_TRUE(fresh->loadHandDecisions(gui + "/overrides.json"));
   ASSERT_TRUE(test::waitUntil([&] { return !fresh->busy(); }));
+  QTest::qWait(300);  // the cluster table follows the views an event later, as in the stormed window
+  for (MainWindow* w : {window_.get(), fresh.get()})
+    EXPECT_EQ(w->clusterPanel()->rowCount(), static_cast<int>(w->result()->clusters.size()))
+        << "the cluster table does not list the clusters shown";
   EXPECT_EQ(fresh->clusterPanel()->rowCount(), window_->clusterPanel()->rowCount());
   for (MainWindow* w : {window_.get(), fresh.get()}) {
     w->selectCluster(-1);
@@ -308,7 +302,8 @@ TEST_F(Storm, ClosingInTheMiddleOfARunOrALoadEndsCleanly) {
   window_->close();
   window_.reset();
   // A step loading, a run queued behind it.
-  window_ = newWindow();
+  window_ = test::openTestWindow();
+  ASSERT_TRUE(window_);
   ASSERT_TRUE(shown(*window_, [&] { window_->openSequence(sequence(), 0); }));
   window_->nextPair();
   window_->paramPanel()->setValue("cluster.tolerance", 0.55);
@@ -316,13 +311,15 @@ TEST_F(Storm, ClosingInTheMiddleOfARunOrALoadEndsCleanly) {
   window_->close();
   window_.reset();
   // The very first load.
-  window_ = newWindow();
+  window_ = test::openTestWindow();
+  ASSERT_TRUE(window_);
   window_->openSequence(sequence(), 1);
   window_.reset();
   // Background loads finish into nothing; then a new window works as ever.
   ASSERT_TRUE(test::waitUntil([] { return QThreadPool::globalInstance()->activeThreadCount() == 0; }));
   QTest::qWait(100);
-  window_ = newWindow();
+  window_ = test::openTestWindow();
+  ASSERT_TRUE(window_);
   ASSERT_TRUE(shown(*window_, [&] { window_->openSequence(sequence(), 2); }));
   EXPECT_EQ(window_->result()->a.labels.size(), window_->pair()->a.size());
 }

@@ -9,6 +9,9 @@
 namespace dor {
 
 // report.json: parameters, counts, per-stage times, clusters with their decisions, warnings.
+// A frame's sampling as the change stage used it (degrees), as report.json gives it.
+nlohmann::json resolutionJson(const ScanResolution& resolution);
+
 nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, const PipelineParams& params);
 
 // Writes what `dor run` writes into `dir` (created when missing): static_a.pcd, dynamic_a.pcd,

@@ -52,6 +52,7 @@ struct ScanRecord {
   std::size_t kept = 0;                    // finite points written to velodyne/NAME.bin
   int clusters = 0, dynamic_clusters = 0;
   std::string transform_source;
+  nlohmann::json resolution;  // {"scan": ..., "neighbour": ...}: each frame's sampling, as in report.json
   std::vector<StageStats> stages;  // "load", the pipeline's stages, "write"
   std::vector<std::string> warnings;
 
