@@ -15,6 +15,7 @@ add_library(dor_core STATIC
   src/EgoMotion.cpp
   src/PointIndex.cpp
   src/RangeImage.cpp
+  src/SensorRig.cpp
   src/ScanResolution.cpp
   src/Tracking.cpp
   src/Decision.cpp

@@ -12,6 +12,9 @@ void InputOptions::addTo(CLI::App& app) {
   app.add_option("--pose-b-to-a", spec.pose_b_to_a,
                  "text file with the 3x4 or 4x4 row-major transform that maps B into A");
   app.add_option("--sensor-origin", sensorOrigin, "sensor origin X,Y,Z (m) in each frame's coordinates");
+  app.add_option("--rig", spec.rig,
+                 "rig JSON: the sensors' origins in the clouds' coordinates, each point's sensor from its "
+                 "'sensor' or 'ring' field (see README)");
   parameters.addTo(app);
   app.add_option("--imu", spec.imu, "IMU CSV (time,wx,wy,wz,vx,vy,vz) integrated into the B-to-A transform");
   app.add_option("--time-a", timeA, "time of frame A (s), for --imu");

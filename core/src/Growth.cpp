@@ -54,11 +54,17 @@ void markDynamic(Cluster& c, const Indices& points, FrameLabels& out) {
 
 void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, const GrowthFrame& fs,
                          FrameLabels& out, float tolerance, const GrowthParams& params) {
-  std::vector<std::optional<Shadow>> shadows(clusters.size() - first);
-  auto shadowOf = [&](std::size_t k) -> const Shadow& {
-    auto& shadow = shadows[k - first];
-    if (!shadow) shadow.emplace(clusters[k], fs.cloud, fs.origin, params, tolerance);
+  // Per cluster and sensor, built when first asked for.
+  const std::size_t sensors = fs.sensors.count();
+  std::vector<std::optional<Shadow>> shadows((clusters.size() - first) * sensors);
+  auto shadowOf = [&](std::size_t k, int sensor) -> const Shadow& {
+    auto& shadow = shadows[(k - first) * sensors + static_cast<std::size_t>(sensor)];
+    if (!shadow)
+      shadow.emplace(clusters[k], fs.cloud, fs.sensors.origins[static_cast<std::size_t>(sensor)], params, tolerance);
     return *shadow;
+  };
+  auto inShadow = [&](std::size_t k, int i) {
+    return shadowOf(k, fs.sensors.sensorOf(i)).contains(fs.cloud[static_cast<std::size_t>(i)].getVector3fMap());
   };
   std::vector<std::size_t> owners;
   for (std::size_t k = first; k < clusters.size(); ++k)
@@ -68,10 +74,7 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
     if (c.dynamic) continue;
     for (std::size_t owner : owners) {
       if (clusters[owner].indices.size() <= c.indices.size()) continue;
-      const Shadow& shadow = shadowOf(owner);
-      const bool hidden = std::all_of(c.indices.begin(), c.indices.end(), [&](int i) {
-        return shadow.contains(fs.cloud[static_cast<std::size_t>(i)].getVector3fMap());
-      });
+      const bool hidden = std::all_of(c.indices.begin(), c.indices.end(), [&](int i) { return inShadow(owner, i); });
       if (!hidden) continue;
       c.dynamic = true;
       c.part_of = clusters[owner].id;
@@ -89,7 +92,6 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
   for (std::size_t k = first; k < clusters.size(); ++k) {
     Cluster& c = clusters[k];
     if (!c.dynamic) continue;
-    const Shadow& shadow = shadowOf(k);
     const Indices& core = c.indices;
     std::vector<std::pair<int, PointLabel>> taken;
     for (int i : fs.ground) {
@@ -107,7 +109,7 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
     for (int i : fs.finite) {
       if (out.labels[static_cast<std::size_t>(i)] != noise) continue;
       const Eigen::Vector3f p = fs.cloud[static_cast<std::size_t>(i)].getVector3fMap();
-      if (shadow.contains(p)) {
+      if (inShadow(k, i)) {
         taken.emplace_back(i, PointLabel::Noise);
         continue;
       }

@@ -7,6 +7,7 @@
 
 #include "dor/core/EgoMotion.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/core/SensorRig.hpp"
 #include "dor/core/Transforms.hpp"
 
 namespace dor {
@@ -63,7 +64,20 @@ FramePair loadFramePair(const InputSpec& spec, const AlignParams& align) {
         f->sensor_origin = f->viewpoint->topRightCorner<3, 1>().cast<float>();
         f->viewpoint.reset();
       }
-  if (spec.sensor_origin) pair.a.sensor_origin = pair.b.sensor_origin = *spec.sensor_origin;
+  if (spec.sensor_origin) {
+    if (!spec.rig.empty()) throw std::runtime_error(spec.rig + ": a rig gives each sensor's origin; drop the sensor origin");
+    pair.a.sensor_origin = pair.b.sensor_origin = *spec.sensor_origin;
+  }
+  if (!spec.rig.empty()) {
+    const SensorRig rig = readSensorRig(spec.rig);
+    for (Frame* f : {&pair.a, &pair.b}) applySensorRig(rig, *f);
+  } else {
+    for (const Frame* f : {&pair.a, &pair.b})
+      if (!f->sensor_field.empty())
+        pair.warnings.push_back(f->source +
+                                ": has a 'sensor' field, but no rig file gives the sensors' origins (--rig): "
+                                "judged as one sensor");
+  }
 
   if (!spec.pose_b_to_a.empty()) {
     pair.b_to_a = readMatrixFile(spec.pose_b_to_a);

@@ -84,19 +84,20 @@ Cloud::Ptr PipelineResult::removedPoints(const Frame& a, bool keepNoise) const {
 // working cloud keeps every input point; non-finite ones are never selected).
 struct FrameStages {
   Cloud::Ptr cloud;  // in A's frame
-  Eigen::Vector3f origin = Eigen::Vector3f::Zero();
-  ScanResolution estimated;  // from the frame's own points
+  Eigen::Vector3f origin = Eigen::Vector3f::Zero();  // the frame's reference point (a rig's: between its sensors)
+  FrameSensors sensors;                   // each sensor's origin, each point's sensor
+  std::vector<ScanResolution> estimated;  // per sensor, from its own points
   Indices finite;
   OutlierResult outliers;
   GroundResult ground;
   std::vector<Indices> clusters;
-  // The change stage's view: the cloud, origin and ground planes after the correction of the
+  // The change stage's view: the cloud, sensors and ground planes after the correction of the
   // B-to-A transform from the static background (the same as above for A, or without one).
   Cloud::Ptr judged;
-  Eigen::Vector3f judgedOrigin = Eigen::Vector3f::Zero();
+  FrameSensors judgedSensors;
   std::vector<Eigen::Vector4f> judgedPlanes;
-  ScanResolution resolution;                // what the change stage used (estimate or parameters)
-  std::shared_ptr<const RangeImage> image;  // of `judged`'s inliers: what the other frame is judged against
+  std::vector<ScanResolution> resolution;     // per sensor, what the change stage used (estimate or parameters)
+  std::shared_ptr<const SensorImages> image;  // of `judged`'s inliers: what the other frame is judged against
   std::vector<char> matched;       // per point of `ground.rest`: the other frame has one within the tolerance
   std::vector<Evidence> evidence;  // per point of `ground.rest`, by position
   std::vector<ClusterTrack> tracks;  // per cluster
@@ -295,10 +296,12 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   // two scan lines tall, whose place on the object changes with the viewpoint, the line
   // spacing), the registration noise of the scene, and twice the background's own shift (a
   // registration may miss it, on an object sliding along itself).
-  const Eigen::Vector3f d = c.centroid - fs.judgedOrigin;
+  const auto sensor = static_cast<std::size_t>(fs.judgedSensors.dominant(c.indices));
+  const ScanResolution& resolution = fs.resolution[sensor];
+  const Eigen::Vector3f d = c.centroid - fs.judgedSensors.origins[sensor];
   const double range = d.norm();
-  const double lineSpacing = range * fs.resolution.lineSpacingAt(std::atan2(d.z(), d.head<2>().norm()));
-  const double sampleSpacing = std::max(range * fs.resolution.azimuth_rad,
+  const double lineSpacing = range * resolution.lineSpacingAt(std::atan2(d.z(), d.head<2>().norm()));
+  const double sampleSpacing = std::max(range * resolution.azimuth_rad,
                                         c.max.z() - c.min.z() < 2 * lineSpacing ? lineSpacing : 0.0);
   e.min_shift = std::max({params.decision.motion.noise_factor * background.spread, sampleSpacing,
                           2 * static_cast<double>(background.shift.norm())});
@@ -400,9 +403,14 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     forBoth([&](FrameStages& f, const Frame& input, const Eigen::Matrix4d& toA) {
       f.cloud = toA.isIdentity() ? input.cloud : transformCloud(*input.cloud, toA);
       f.origin = (toA * input.sensor_origin.cast<double>().homogeneous()).head<3>().cast<float>();
+      const FrameSensors own = sensorsOf(input);
+      f.sensors = own.transformed(toA);
       f.finite = finiteIndices(*f.cloud);
-      // The sensor's sampling, from its own points in its own frame.
-      f.estimated = estimateResolution(*input.cloud, f.finite, input.sensor_origin);
+      // Each sensor's sampling, from its own points in the frame's own coordinates.
+      const std::vector<Indices> bySensor = own.split(f.finite);
+      f.estimated.clear();
+      for (std::size_t k = 0; k < own.count(); ++k)
+        f.estimated.push_back(estimateResolution(*input.cloud, bySensor[k], own.origins[k]));
     });
     s.stats[0].points_a = A.finite.size();
     s.stats[0].points_b = B.finite.size();
@@ -440,31 +448,33 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   auto judgeChanges = [&](const ChangeParams& c) {
     const double maxShift = c.tracking.max_speed * gapSeconds(pair, c);
     for (auto* f : {&A, &B}) {
-      f->resolution = resolutionFor(f->estimated, c.visibility);
+      f->resolution.clear();
+      for (const ScanResolution& estimate : f->estimated)
+        f->resolution.push_back(resolutionFor(estimate, c.visibility));
       f->judged = f->cloud;
-      f->judgedOrigin = f->origin;
+      f->judgedSensors = f->sensors;
       f->judgedPlanes = f->ground.planes;
     }
     auto imageOf = [&](const FrameStages& f) {
-      return std::make_shared<const RangeImage>(*f.judged, f.outliers.inliers, f.judgedOrigin, f.resolution);
+      return std::make_shared<const SensorImages>(*f.judged, f.outliers.inliers, f.judgedSensors, f.resolution);
     };
     // Each frame against the other: the two halves touch disjoint outputs, so they run side by side.
     auto judge = [&](FrameStages& self, const FrameStages& other) {
       if (c.visibility.enabled) {
-        self.matched = matchedPoints(*self.judged, self.ground.rest, *other.image, c, self.judgedOrigin);
+        self.matched = matchedPoints(*self.judged, self.ground.rest, *other.image, c, self.judgedSensors);
         self.evidence = visibilityEvidence(*self.judged, self.ground.rest, self.matched, *other.image, c,
-                                           self.judgedOrigin);
+                                           self.judgedSensors);
       } else {
         self.evidence = octreeChange(*self.judged, self.ground.rest, *other.judged, other.outliers.inliers, c,
-                                     self.judgedOrigin);
+                                     self.judgedSensors);
       }
       self.tracks =
-          trackClusters({*self.judged, self.clusters, self.judgedOrigin, self.resolution},
-                        {*other.judged, other.clusters, other.judgedOrigin, other.resolution}, maxShift, c);
+          trackClusters({*self.judged, self.clusters, self.judgedSensors, self.resolution},
+                        {*other.judged, other.clusters, other.judgedSensors, other.resolution}, maxShift, c);
       self.partTracks =
           c.visibility.enabled && !self.parts.empty()
-              ? trackClusters({*self.judged, self.parts, self.judgedOrigin, self.resolution},
-                              {*other.judged, other.parts, other.judgedOrigin, other.resolution}, maxShift, c)
+              ? trackClusters({*self.judged, self.parts, self.judgedSensors, self.resolution},
+                              {*other.judged, other.parts, other.judgedSensors, other.resolution}, maxShift, c)
               : std::vector<ClusterTrack>{};
     };
     auto judgeBoth = [&] { tbb::parallel_invoke([&] { judge(A, B); }, [&] { judge(B, A); }); };
@@ -485,7 +495,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         s.correction = correction;
         const Eigen::Matrix4f f = correction.cast<float>();
         B.judged = transformCloud(*B.cloud, correction);
-        B.judgedOrigin = (f * B.origin.homogeneous()).head<3>();
+        for (Eigen::Vector3f& origin : B.judgedSensors.origins) origin = (f * origin.homogeneous()).head<3>();
         for (Eigen::Vector4f& plane : B.judgedPlanes) {
           const Eigen::Vector3f normal = f.topLeftCorner<3, 3>() * plane.head<3>();
           plane =
@@ -507,7 +517,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       forBoth([&](FrameStages& self, const Frame&, const Eigen::Matrix4d&) {
         const FrameStages& other = &self == &A ? B : A;
         self.evidence = visibilityEvidence(*self.judged, self.ground.rest, self.matched, *other.image, c,
-                                           self.judgedOrigin);
+                                           self.judgedSensors);
       });
     } else {
       judgeChanges(c);
@@ -649,7 +659,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       }
       if (params.decision.growth.enabled)
         growDynamicClusters(result.clusters, firstCluster,
-                            {*fs.judged, fs.judgedOrigin, fs.ground.ground, fs.judgedPlanes, fs.finite}, out,
+                            {*fs.judged, fs.judgedSensors, fs.ground.ground, fs.judgedPlanes, fs.finite}, out,
                             static_cast<float>(params.cluster.tolerance), params.decision.growth);
     }
     // Tracked onto: the result's cluster that holds the partner's first point.
@@ -669,7 +679,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   result.b_to_a = s.correction * pair.b_to_a;
   result.transform_correction = s.correction;
   result.b_in_a = B.judged;
-  result.resolution = {A.resolution, B.resolution};
+  result.resolution = {A.resolution.front(), B.resolution.front()};
+  result.sensor_resolution = {A.resolution, B.resolution};
   result.warnings = pair.warnings;
   if (!s.correction.isIdentity()) {
     const double cm = 100 * s.correction.block<2, 1>(0, 3).norm();

@@ -64,7 +64,45 @@ bool hasField(const pcl::PCLPointCloud2& cloud, const std::string& name) {
                      [&](const pcl::PCLPointField& f) { return f.name == name; });
 }
 
-// Converts a generic cloud into our point type, keeping intensity when the file has it.
+// Per point, the whole-number field `name` (a laser ring or a rig's sensor index); empty when the
+// cloud has no such field. A value that is not a whole number within 0..65535 is an error.
+std::vector<std::uint16_t> channelField(const pcl::PCLPointCloud2& blob, const std::string& name,
+                                        const std::string& path) {
+  const auto field = std::find_if(blob.fields.begin(), blob.fields.end(),
+                                  [&](const pcl::PCLPointField& f) { return f.name == name; });
+  if (field == blob.fields.end()) return {};
+  std::vector<std::uint16_t> values;
+  values.reserve(std::size_t{blob.width} * blob.height);
+  for (std::uint32_t row = 0; row < blob.height; ++row)
+    for (std::uint32_t col = 0; col < blob.width; ++col) {
+      const std::uint8_t* at = &blob.data[std::size_t{row} * blob.row_step + std::size_t{col} * blob.point_step +
+                                          field->offset];
+      double v = 0;
+      const auto read = [&](auto typed) {
+        std::memcpy(&typed, at, sizeof typed);
+        v = static_cast<double>(typed);
+      };
+      switch (field->datatype) {
+        case pcl::PCLPointField::INT8: read(std::int8_t{}); break;
+        case pcl::PCLPointField::UINT8: read(std::uint8_t{}); break;
+        case pcl::PCLPointField::INT16: read(std::int16_t{}); break;
+        case pcl::PCLPointField::UINT16: read(std::uint16_t{}); break;
+        case pcl::PCLPointField::INT32: read(std::int32_t{}); break;
+        case pcl::PCLPointField::UINT32: read(std::uint32_t{}); break;
+        case pcl::PCLPointField::FLOAT32: read(float{}); break;
+        case pcl::PCLPointField::FLOAT64: read(double{}); break;
+        default: fail(path, "field '" + name + "' has an unsupported type");
+      }
+      if (!(v >= 0 && v <= 65535 && v == std::floor(v)))
+        fail(path, "point " + std::to_string(values.size()) + " has " + name + " " + std::to_string(v) +
+                       ", not a whole number within 0..65535");
+      values.push_back(static_cast<std::uint16_t>(v));
+    }
+  return values;
+}
+
+// Converts a generic cloud into our point type, keeping intensity when the file has it, and a
+// `ring` or `sensor` field (for a rig, see SensorRig.hpp).
 Frame frameFromBlob(pcl::PCLPointCloud2& blob, const std::string& path) {
   for (const char* axis : {"x", "y", "z"})
     if (!hasField(blob, axis)) fail(path, std::string("no '") + axis + "' field");
@@ -102,6 +140,8 @@ Frame frameFromBlob(pcl::PCLPointCloud2& blob, const std::string& path) {
   } else {
     pcl::fromPCLPointCloud2(blob, *frame.cloud);
   }
+  frame.ring = channelField(blob, "ring", path);
+  frame.sensor_field = channelField(blob, "sensor", path);
   return frame;
 }
 

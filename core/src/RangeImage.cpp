@@ -131,4 +131,17 @@ bool RangeImage::hasPointWithin(const Eigen::Vector3f& p, float distance) const 
   return false;
 }
 
+SensorImages::SensorImages(const Cloud& cloud, const Indices& indices, const FrameSensors& sensors,
+                           const std::vector<ScanResolution>& resolutions) {
+  const std::vector<Indices> bySensor = sensors.split(indices);
+  images_.reserve(sensors.count());
+  for (std::size_t s = 0; s < sensors.count(); ++s)
+    images_.emplace_back(cloud, bySensor[s], sensors.origins[s], resolutions[s]);
+}
+
+bool SensorImages::hasPointWithin(const Eigen::Vector3f& p, float distance) const {
+  return std::any_of(images_.begin(), images_.end(),
+                     [&](const RangeImage& image) { return image.hasPointWithin(p, distance); });
+}
+
 }  // namespace dor

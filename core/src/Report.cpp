@@ -105,6 +105,13 @@ nlohmann::json makeReport(const FramePair& pair, const PipelineResult& result, c
   report["background_shift_m"] = {result.background_shift.x(), result.background_shift.y()};
   report["resolution"] = {{"a", resolutionJson(result.resolution[0])},
                           {"b", resolutionJson(result.resolution[1])}};
+  // A rig: each sensor's own, in the order of its sensors.
+  for (std::size_t f = 0; f < 2; ++f) {
+    if (result.sensor_resolution[f].size() < 2) continue;
+    nlohmann::json perSensor = nlohmann::json::array();
+    for (const ScanResolution& r : result.sensor_resolution[f]) perSensor.push_back(resolutionJson(r));
+    report["resolution"][f == 0 ? "sensors_a" : "sensors_b"] = perSensor;
+  }
   return report;
 }
 

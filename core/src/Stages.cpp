@@ -155,7 +155,7 @@ bool outsideJudgedRange(const Point& p, const Eigen::Vector3f& origin, const Cha
 
 std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
                                    const Indices& referenceIndices, const ChangeParams& params,
-                                   const Eigen::Vector3f& queryOrigin) {
+                                   const FrameSensors& querySensors) {
   std::vector<Evidence> result(query.size(), Evidence::Vacated);
   pcl::octree::OctreePointCloudSearch<Point> octree(params.octree.resolution);
   if (!referenceIndices.empty()) {
@@ -167,7 +167,7 @@ std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, con
   const int span = params.octree.neighbour_voxels ? 1 : 0;
   for (std::size_t q = 0; q < query.size(); ++q) {
     const auto& p = cloud[static_cast<std::size_t>(query[q])];
-    if (outsideJudgedRange(p, queryOrigin, params)) {
+    if (outsideJudgedRange(p, querySensors.originOf(query[q]), params)) {
       result[q] = Evidence::NotJudged;
       continue;
     }
@@ -182,14 +182,14 @@ std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, con
   return result;
 }
 
-std::vector<char> matchedPoints(const Cloud& cloud, const Indices& query, const RangeImage& reference,
-                                const ChangeParams& params, const Eigen::Vector3f& queryOrigin) {
+std::vector<char> matchedPoints(const Cloud& cloud, const Indices& query, const SensorImages& reference,
+                                const ChangeParams& params, const FrameSensors& querySensors) {
   std::vector<char> matched(query.size(), 0);
   const auto tolerance = static_cast<float>(params.visibility.match_tolerance);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, query.size(), 1024), [&](const auto& range) {
     for (std::size_t q = range.begin(); q < range.end(); ++q) {
       const auto& p = cloud[static_cast<std::size_t>(query[q])];
-      matched[q] = !outsideJudgedRange(p, queryOrigin, params) &&
+      matched[q] = !outsideJudgedRange(p, querySensors.originOf(query[q]), params) &&
                    reference.hasPointWithin(p.getVector3fMap(), tolerance);
     }
   });
@@ -197,20 +197,37 @@ std::vector<char> matchedPoints(const Cloud& cloud, const Indices& query, const 
 }
 
 std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& query,
-                                         const std::vector<char>& matched, const RangeImage& reference,
-                                         const ChangeParams& params, const Eigen::Vector3f& queryOrigin) {
+                                         const std::vector<char>& matched, const SensorImages& reference,
+                                         const ChangeParams& params, const FrameSensors& querySensors) {
   std::vector<Evidence> result(query.size());
+  // What one sensor of the reference saw along its own ray to p, ranked: a return right there
+  // outweighs a ray through the place, which outweighs one stopped short of it.
+  enum Seen { Nothing, Nearer, Through, There };
+  const auto seenBy = [&](const RangeImage& image, const Eigen::Vector3f& p) {
+    const float range = image.rangeTo(p);
+    const float seen = image.nearestAround(p, params.visibility.image_window);
+    const float margin = static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range);
+    if (!std::isfinite(seen)) return Nothing;
+    if (seen > range + margin) return Through;
+    if (seen < range - margin) return Nearer;
+    return There;
+  };
   const auto judge = [&](std::size_t q) {
     const auto& p = cloud[static_cast<std::size_t>(query[q])];
-    if (outsideJudgedRange(p, queryOrigin, params)) return Evidence::NotJudged;
+    if (outsideJudgedRange(p, querySensors.originOf(query[q]), params)) return Evidence::NotJudged;
     if (matched[q]) return Evidence::Matched;
-    const float range = reference.rangeTo(p.getVector3fMap());
-    const float seen = reference.nearestAround(p.getVector3fMap(), params.visibility.image_window);
-    const float margin =
-        static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range);
-    if (!std::isfinite(seen)) return Evidence::Unobserved;
-    if (seen > range + margin) return Evidence::Vacated;
-    if (seen < range - margin) return Evidence::Occluded;
+    Seen best = Nothing;
+    for (const RangeImage& image : reference.images()) best = std::max(best, seenBy(image, p.getVector3fMap()));
+    switch (best) {
+      case Nothing:
+        return Evidence::Unobserved;
+      case Nearer:
+        return Evidence::Occluded;
+      case Through:
+        return Evidence::Vacated;
+      case There:
+        break;
+    }
     return Evidence::Matched;  // the other frame's return on this ray is right here
   };
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, query.size(), 1024), [&](const auto& range) {
@@ -226,9 +243,12 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
                                        const ScanResolution& referenceResolution) {
   // One image of the reference answers both questions: a counterpart within the tolerance (its
   // cells around the direction to the point), and what the reference saw along that ray.
-  const RangeImage image(reference, referenceIndices, referenceOrigin, referenceResolution);
-  const auto matched = matchedPoints(cloud, query, image, params, queryOrigin);
-  return visibilityEvidence(cloud, query, matched, image, params, queryOrigin);
+  FrameSensors queryFrom, referenceFrom;
+  queryFrom.origins = {queryOrigin};
+  referenceFrom.origins = {referenceOrigin};
+  const SensorImages image(reference, referenceIndices, referenceFrom, {referenceResolution});
+  const auto matched = matchedPoints(cloud, query, image, params, queryFrom);
+  return visibilityEvidence(cloud, query, matched, image, params, queryFrom);
 }
 
 }  // namespace dor

@@ -172,10 +172,11 @@ std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const Cluste
       if (track.partner < 0) continue;
       // Far away the samples are sparse: a point aligns when it is within the spacing of the
       // scan lines there.
-      const Eigen::Vector3f d = mine - self.origin;
+      const auto sensor = static_cast<std::size_t>(self.sensors.dominant(members));
+      const Eigen::Vector3f d = mine - self.sensors.origins[sensor];
       const double elevation = std::atan2(d.z(), d.head<2>().norm());
       const auto inlierDistance = static_cast<float>(
-          std::max(t.min_inlier_distance, d.norm() * self.resolution.lineSpacingAt(elevation)));
+          std::max(t.min_inlier_distance, d.norm() * self.resolutions[sensor].lineSpacingAt(elevation)));
       track.motion =
           registerCluster(self.cloud, members, other.cloud,
                           other.clusters[static_cast<std::size_t>(track.partner)], inlierDistance, t);

@@ -14,6 +14,7 @@ add_executable(dor_core_tests
   SequenceCleanerTest.cpp
   VoxelMapTest.cpp
   DegenerateCloudTest.cpp
+  SensorRigTest.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/EgoMotionTest.cpp)
   target_sources(dor_core_tests PRIVATE EgoMotionTest.cpp)

@@ -86,7 +86,7 @@ TEST(Stages, OctreeChangeFlagsOnlyTheMovedBox) {
   addBox(a, {0, 8, 0}, {4, 2, 1.5f}, 0.1f);
   addBox(b, {10, 0, 0}, {4, 2, 1.5f}, 0.1f);
   addBox(b, {0, 13, 0}, {4, 2, 1.5f}, 0.1f);  // moved 5 m
-  const auto evidence = octreeChange(a, finiteIndices(a), b, finiteIndices(b), ChangeParams{}, {0, 0, 0});
+  const auto evidence = octreeChange(a, finiteIndices(a), b, finiteIndices(b), ChangeParams{}, FrameSensors{});
   std::size_t displacedStatic = 0, displacedMoving = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (evidence[i] != Evidence::Vacated) continue;
@@ -101,7 +101,7 @@ TEST(Stages, ChangeDetectionRespectsMaxRange) {
   addBox(a, {60, 0, 0}, {1, 1, 1}, 0.2f);
   ChangeParams p;
   p.max_range = 50;
-  for (auto e : octreeChange(a, finiteIndices(a), b, {}, p, {0, 0, 0})) EXPECT_EQ(e, Evidence::NotJudged);
+  for (auto e : octreeChange(a, finiteIndices(a), b, {}, p, FrameSensors{})) EXPECT_EQ(e, Evidence::NotJudged);
   for (auto e :
        visibilityChange(a, finiteIndices(a), b, finiteIndices(b), p, {0, 0, 0}, {0, 0, 0}, ScanResolution{}))
     EXPECT_EQ(e, Evidence::NotJudged);

@@ -166,12 +166,9 @@ void sensorsAndCases(std::ostringstream& md, const MatrixSpec& spec) {
   md << "\n";
   if (rig)
     md << "A rig's sensors are each cast from their own origin and merged into one cloud in the upper "
-          "sensor's "
-          "frame; the frame's one sensor origin (the pipeline takes one per frame) is the mean of the "
-          "sensors' "
-          "positions, which halves the worst parallax between a point's own sensor and the origin its "
-          "visibility "
-          "is judged from.\n\n";
+          "sensor's frame; each point keeps its sensor and each sensor its origin, so that every "
+          "visibility judgement (a range image per sensor) is made along the ray from the point's own "
+          "sensor.\n\n";
   md << "## Cases\n\nEach a street (or a junction) with parked cars, trees, poles and buildings, its movers "
         "jittered per seed (positions, speeds, sizes).\n\n| case | |\n|---|---|\n";
   for (const auto& info : scenarios())

@@ -5,15 +5,17 @@
 
 #include "dor/core/Params.hpp"
 #include "dor/core/Pipeline.hpp"
+#include "dor/core/SensorRig.hpp"
 #include "dor/core/Stages.hpp"
 
 // Whole objects: what a removed cluster takes along.
 namespace dor {
 
-// One frame as growth reads it (A's coordinates).
+// One frame as growth reads it (A's coordinates). A point is in a cluster's shadow as its own
+// sensor sees it.
 struct GrowthFrame {
   const Cloud& cloud;
-  Eigen::Vector3f origin;
+  const FrameSensors& sensors;
   const Indices& ground;
   const std::vector<Eigen::Vector4f>& planes;  // of the ground, in this cloud's coordinates
   const Indices& finite;

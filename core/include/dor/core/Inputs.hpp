@@ -17,6 +17,9 @@ struct InputSpec {
   std::size_t index_a = 0, index_b = 1;          // scans of the sequence
   std::string pose_b_to_a;                       // text file with a 3x4 or 4x4 row-major matrix
   std::optional<Eigen::Vector3f> sensor_origin;  // m, overrides the frames' own origin
+  // A rig file (SensorRig.hpp): the frames come from several sensors, each point judged from its
+  // own. Not together with sensor_origin.
+  std::string rig;
   std::string imu;                               // CSV of angular rate and velocity (see readImuCsv)
   std::optional<double> time_a, time_b;          // s, frame times for the IMU (default: times.txt)
   // Registration of B to A: Auto registers when no transform, pose or IMU is given (instead of

@@ -6,6 +6,7 @@
 
 #include "dor/core/Frame.hpp"
 #include "dor/core/ScanResolution.hpp"
+#include "dor/core/SensorRig.hpp"
 
 namespace dor {
 
@@ -46,6 +47,22 @@ class RangeImage {
   std::vector<std::uint32_t> cellStart_;  // per stored cell, and one past the last
   std::vector<float> nearest_;            // per stored cell, +inf when empty
   std::vector<float> x_, y_, z_;          // the points, by cell
+};
+
+// What a frame saw, as one range image per sensor of that sensor's own points around its own
+// origin: a place is judged along each sensor's ray to it, not along a ray from a point between
+// the sensors of a rig (a parallax that turns a static surface into one "seen through").
+class SensorImages {
+ public:
+  // `resolutions`: per sensor of `sensors`.
+  SensorImages(const Cloud& cloud, const Indices& indices, const FrameSensors& sensors,
+               const std::vector<ScanResolution>& resolutions);
+  const std::vector<RangeImage>& images() const { return images_; }
+  // Whether any sensor's image holds a point nearer than `distance` to `p`.
+  bool hasPointWithin(const Eigen::Vector3f& p, float distance) const;
+
+ private:
+  std::vector<RangeImage> images_;
 };
 
 }  // namespace dor

@@ -8,6 +8,7 @@
 #include "dor/core/Params.hpp"
 #include "dor/core/RangeImage.hpp"
 #include "dor/core/ScanResolution.hpp"
+#include "dor/core/SensorRig.hpp"
 
 // The pipeline's stages as free functions. Index lists refer to points of the cloud passed in.
 namespace dor {
@@ -41,10 +42,11 @@ enum class Evidence : std::uint8_t {
 };
 
 // The paper's octree change detection: a query point is Vacated when its octree leaf (with
-// neighbour_voxels, also the 26 around it) holds no point of `reference`, else Matched.
+// neighbour_voxels, also the 26 around it) holds no point of `reference`, else Matched. The
+// judged range is measured from each query point's own sensor.
 std::vector<Evidence> octreeChange(const Cloud& cloud, const Indices& query, const Cloud& reference,
                                    const Indices& referenceIndices, const ChangeParams& params,
-                                   const Eigen::Vector3f& queryOrigin);
+                                   const FrameSensors& querySensors);
 
 // Visibility-aware change detection: points with no reference point within the match tolerance
 // are looked up in a range image of `reference` around `referenceOrigin` (all in one frame),
@@ -54,13 +56,16 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
                                        const Eigen::Vector3f& queryOrigin,
                                        const Eigen::Vector3f& referenceOrigin,
                                        const ScanResolution& referenceResolution);
-// Its two steps, for callers that keep the reference's image and the first step's answers while
-// only the margins change: which query points in the judged range have a reference point within
-// the match tolerance, then the evidence of each from those answers and the image.
-std::vector<char> matchedPoints(const Cloud& cloud, const Indices& query, const RangeImage& reference,
-                                const ChangeParams& params, const Eigen::Vector3f& queryOrigin);
+// Its two steps, for callers that keep the reference's images and the first step's answers while
+// only the margins change: which query points in the judged range (from each one's own sensor)
+// have a reference point within the match tolerance, then the evidence of each from those
+// answers and the images of the reference's sensors. A place one of them saw right there is
+// Matched; else one that saw through it makes it Vacated; else one that saw something nearer
+// Occluded; else it is Unobserved.
+std::vector<char> matchedPoints(const Cloud& cloud, const Indices& query, const SensorImages& reference,
+                                const ChangeParams& params, const FrameSensors& querySensors);
 std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& query,
-                                         const std::vector<char>& matched, const RangeImage& reference,
-                                         const ChangeParams& params, const Eigen::Vector3f& queryOrigin);
+                                         const std::vector<char>& matched, const SensorImages& reference,
+                                         const ChangeParams& params, const FrameSensors& querySensors);
 
 }  // namespace dor

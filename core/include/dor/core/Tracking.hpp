@@ -5,6 +5,7 @@
 
 #include "dor/core/Frame.hpp"
 #include "dor/core/Params.hpp"
+#include "dor/core/SensorRig.hpp"
 #include "dor/core/Stages.hpp"
 
 // Cluster tracking between the two frames: each cluster is paired with a cluster of the other
@@ -25,12 +26,13 @@ struct ClusterMotion {
 ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
                               const Indices& to, float inlierDistance, const TrackingParams& params);
 
-// One frame's clusters, as tracking reads them (all in A's coordinates).
+// One frame's clusters, as tracking reads them (all in A's coordinates): a cluster's samples are
+// as far apart as the sensor that measured most of it samples.
 struct ClusteredFrame {
   const Cloud& cloud;
   const std::vector<Indices>& clusters;
-  Eigen::Vector3f origin;
-  const ScanResolution& resolution;
+  const FrameSensors& sensors;
+  const std::vector<ScanResolution>& resolutions;  // per sensor
 };
 
 struct ClusterTrack {

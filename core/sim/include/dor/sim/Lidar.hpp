@@ -38,9 +38,9 @@ struct RigSensor {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // this sensor -> primary sensor frame
 };
 
-// The one sensor origin a merged frame carries (the pipeline takes one per frame), in the primary
-// sensor's frame: the mean of the sensors' positions, which halves the worst parallax between
-// a point's own sensor and the origin its visibility is judged from (zero without a rig).
+// A merged frame's reference point, in the primary sensor's frame: the mean of the sensors'
+// positions (zero without a rig). Visibility is judged from each point's own sensor; this point
+// only places the frame (reported ranges, the GUI's view).
 Eigen::Vector3d rigOrigin(const std::vector<RigSensor>& rig);
 
 // Throws std::invalid_argument on an unsupported beam count, a table of fewer than 2 distinct

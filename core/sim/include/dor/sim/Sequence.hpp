@@ -42,7 +42,8 @@ struct ObjectInfo {
 
 struct GeneratedFrame {
   // Points in the (primary) sensor frame, source "demo seed N frame I"; a rig's sensors one
-  // after another, sensor_origin between them (see frameOrigin in SensorProfile.hpp).
+  // after another, each point's sensor and each sensor's origin given (Frame::point_sensor,
+  // sensor_origins), sensor_origin between them (rigOrigin).
   dor::Frame frame;
   std::vector<uint32_t> labels;                        // SemanticKITTI packed, one per point
   std::vector<std::size_t> sensor_points;              // points of each sensor, primary first
