@@ -201,8 +201,9 @@ std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& quer
                                          const ChangeParams& params, const FrameSensors& querySensors) {
   std::vector<Evidence> result(query.size());
   // What one sensor of the reference saw along its own ray to p, ranked: a return right there
-  // outweighs a ray through the place, which outweighs one stopped short of it.
-  enum Seen { Nothing, Nearer, Through, There };
+  // outweighs one nearer (the place hidden from that sensor), which outweighs a ray through the
+  // place: seen through only when no sensor saw anything up to it.
+  enum Seen { Nothing, Through, Nearer, There };
   const auto seenBy = [&](const RangeImage& image, const Eigen::Vector3f& p) {
     const float range = image.rangeTo(p);
     const float seen = image.nearestAround(p, params.visibility.image_window);

@@ -60,8 +60,8 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
 // only the margins change: which query points in the judged range (from each one's own sensor)
 // have a reference point within the match tolerance, then the evidence of each from those
 // answers and the images of the reference's sensors. A place one of them saw right there is
-// Matched; else one that saw through it makes it Vacated; else one that saw something nearer
-// Occluded; else it is Unobserved.
+// Matched; else one that saw something nearer (along its own ray) makes it Occluded; else one
+// that saw through it Vacated; else it is Unobserved.
 std::vector<char> matchedPoints(const Cloud& cloud, const Indices& query, const SensorImages& reference,
                                 const ChangeParams& params, const FrameSensors& querySensors);
 std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& query,
