@@ -60,11 +60,13 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
   auto shadowOf = [&](std::size_t k, int sensor) -> const Shadow& {
     auto& shadow = shadows[(k - first) * sensors + static_cast<std::size_t>(sensor)];
     if (!shadow)
-      shadow.emplace(clusters[k], fs.cloud, fs.sensors.origins[static_cast<std::size_t>(sensor)], params, tolerance);
+      shadow.emplace(clusters[k], fs.cloud, fs.sensors.origins[static_cast<std::size_t>(sensor)], params,
+                     tolerance);
     return *shadow;
   };
   auto inShadow = [&](std::size_t k, int i) {
-    return shadowOf(k, fs.sensors.sensorOf(i)).contains(fs.cloud[static_cast<std::size_t>(i)].getVector3fMap());
+    return shadowOf(k, fs.sensors.sensorOf(i))
+        .contains(fs.cloud[static_cast<std::size_t>(i)].getVector3fMap());
   };
   std::vector<std::size_t> owners;
   for (std::size_t k = first; k < clusters.size(); ++k)
@@ -74,7 +76,8 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
     if (c.dynamic) continue;
     for (std::size_t owner : owners) {
       if (clusters[owner].indices.size() <= c.indices.size()) continue;
-      const bool hidden = std::all_of(c.indices.begin(), c.indices.end(), [&](int i) { return inShadow(owner, i); });
+      const bool hidden =
+          std::all_of(c.indices.begin(), c.indices.end(), [&](int i) { return inShadow(owner, i); });
       if (!hidden) continue;
       c.dynamic = true;
       c.part_of = clusters[owner].id;

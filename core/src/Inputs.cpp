@@ -65,7 +65,8 @@ FramePair loadFramePair(const InputSpec& spec, const AlignParams& align) {
         f->viewpoint.reset();
       }
   if (spec.sensor_origin) {
-    if (!spec.rig.empty()) throw std::runtime_error(spec.rig + ": a rig gives each sensor's origin; drop the sensor origin");
+    if (!spec.rig.empty())
+      throw std::runtime_error(spec.rig + ": a rig gives each sensor's origin; drop the sensor origin");
     pair.a.sensor_origin = pair.b.sensor_origin = *spec.sensor_origin;
   }
   if (!spec.rig.empty()) {

@@ -84,7 +84,8 @@ Cloud::Ptr PipelineResult::removedPoints(const Frame& a, bool keepNoise) const {
 // working cloud keeps every input point; non-finite ones are never selected).
 struct FrameStages {
   Cloud::Ptr cloud;  // in A's frame
-  Eigen::Vector3f origin = Eigen::Vector3f::Zero();  // the frame's reference point (a rig's: between its sensors)
+  Eigen::Vector3f origin =
+      Eigen::Vector3f::Zero();            // the frame's reference point (a rig's: between its sensors)
   FrameSensors sensors;                   // each sensor's origin, each point's sensor
   std::vector<ScanResolution> estimated;  // per sensor, from its own points
   Indices finite;
@@ -96,7 +97,7 @@ struct FrameStages {
   Cloud::Ptr judged;
   FrameSensors judgedSensors;
   std::vector<Eigen::Vector4f> judgedPlanes;
-  std::vector<ScanResolution> resolution;     // per sensor, what the change stage used (estimate or parameters)
+  std::vector<ScanResolution> resolution;  // per sensor, what the change stage used (estimate or parameters)
   std::shared_ptr<const SensorImages> image;  // of `judged`'s inliers: what the other frame is judged against
   std::vector<char> matched;       // per point of `ground.rest`: the other frame has one within the tolerance
   std::vector<Evidence> evidence;  // per point of `ground.rest`, by position
@@ -301,8 +302,8 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   const Eigen::Vector3f d = c.centroid - fs.judgedSensors.origins[sensor];
   const double range = d.norm();
   const double lineSpacing = range * resolution.lineSpacingAt(std::atan2(d.z(), d.head<2>().norm()));
-  const double sampleSpacing = std::max(range * resolution.azimuth_rad,
-                                        c.max.z() - c.min.z() < 2 * lineSpacing ? lineSpacing : 0.0);
+  const double sampleSpacing =
+      std::max(range * resolution.azimuth_rad, c.max.z() - c.min.z() < 2 * lineSpacing ? lineSpacing : 0.0);
   e.min_shift = std::max({params.decision.motion.noise_factor * background.spread, sampleSpacing,
                           2 * static_cast<double>(background.shift.norm())});
   return e;
@@ -456,7 +457,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       f->judgedPlanes = f->ground.planes;
     }
     auto imageOf = [&](const FrameStages& f) {
-      return std::make_shared<const SensorImages>(*f.judged, f.outliers.inliers, f.judgedSensors, f.resolution);
+      return std::make_shared<const SensorImages>(*f.judged, f.outliers.inliers, f.judgedSensors,
+                                                  f.resolution);
     };
     // Each frame against the other: the two halves touch disjoint outputs, so they run side by side.
     auto judge = [&](FrameStages& self, const FrameStages& other) {
@@ -474,7 +476,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       self.partTracks =
           c.visibility.enabled && !self.parts.empty()
               ? trackClusters({*self.judged, self.parts, self.judgedSensors, self.resolution},
-                              {*other.judged, other.parts, other.judgedSensors, other.resolution}, maxShift, c)
+                              {*other.judged, other.parts, other.judgedSensors, other.resolution}, maxShift,
+                              c)
               : std::vector<ClusterTrack>{};
     };
     auto judgeBoth = [&] { tbb::parallel_invoke([&] { judge(A, B); }, [&] { judge(B, A); }); };

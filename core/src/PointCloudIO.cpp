@@ -75,23 +75,40 @@ std::vector<std::uint16_t> channelField(const pcl::PCLPointCloud2& blob, const s
   values.reserve(std::size_t{blob.width} * blob.height);
   for (std::uint32_t row = 0; row < blob.height; ++row)
     for (std::uint32_t col = 0; col < blob.width; ++col) {
-      const std::uint8_t* at = &blob.data[std::size_t{row} * blob.row_step + std::size_t{col} * blob.point_step +
-                                          field->offset];
+      const std::uint8_t* at =
+          &blob.data[std::size_t{row} * blob.row_step + std::size_t{col} * blob.point_step + field->offset];
       double v = 0;
       const auto read = [&](auto typed) {
         std::memcpy(&typed, at, sizeof typed);
         v = static_cast<double>(typed);
       };
       switch (field->datatype) {
-        case pcl::PCLPointField::INT8: read(std::int8_t{}); break;
-        case pcl::PCLPointField::UINT8: read(std::uint8_t{}); break;
-        case pcl::PCLPointField::INT16: read(std::int16_t{}); break;
-        case pcl::PCLPointField::UINT16: read(std::uint16_t{}); break;
-        case pcl::PCLPointField::INT32: read(std::int32_t{}); break;
-        case pcl::PCLPointField::UINT32: read(std::uint32_t{}); break;
-        case pcl::PCLPointField::FLOAT32: read(float{}); break;
-        case pcl::PCLPointField::FLOAT64: read(double{}); break;
-        default: fail(path, "field '" + name + "' has an unsupported type");
+        case pcl::PCLPointField::INT8:
+          read(std::int8_t{});
+          break;
+        case pcl::PCLPointField::UINT8:
+          read(std::uint8_t{});
+          break;
+        case pcl::PCLPointField::INT16:
+          read(std::int16_t{});
+          break;
+        case pcl::PCLPointField::UINT16:
+          read(std::uint16_t{});
+          break;
+        case pcl::PCLPointField::INT32:
+          read(std::int32_t{});
+          break;
+        case pcl::PCLPointField::UINT32:
+          read(std::uint32_t{});
+          break;
+        case pcl::PCLPointField::FLOAT32:
+          read(float{});
+          break;
+        case pcl::PCLPointField::FLOAT64:
+          read(double{});
+          break;
+        default:
+          fail(path, "field '" + name + "' has an unsupported type");
       }
       if (!(v >= 0 && v <= 65535 && v == std::floor(v)))
         fail(path, "point " + std::to_string(values.size()) + " has " + name + " " + std::to_string(v) +

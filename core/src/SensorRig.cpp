@@ -40,8 +40,8 @@ FrameSensors sensorsOf(const Frame& frame) {
                                 " point sensors for " + std::to_string(frame.size()) + " points");
   for (const std::uint8_t k : frame.point_sensor)
     if (k >= frame.sensor_origins.size())
-      throw std::invalid_argument(frame.source + ": a point of sensor " + std::to_string(k) + " in a rig of " +
-                                  std::to_string(frame.sensor_origins.size()));
+      throw std::invalid_argument(frame.source + ": a point of sensor " + std::to_string(k) +
+                                  " in a rig of " + std::to_string(frame.sensor_origins.size()));
   s.origins = frame.sensor_origins;
   s.of = frame.point_sensor;
   return s;
@@ -64,7 +64,8 @@ SensorRig readSensorRig(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     fail(path, std::string("not valid JSON (") + e.what() + ")");
   }
-  if (!json.is_object() || !json.contains("sensors") || !json["sensors"].is_array() || json["sensors"].empty())
+  if (!json.is_object() || !json.contains("sensors") || !json["sensors"].is_array() ||
+      json["sensors"].empty())
     fail(path, "expected {\"sensors\": [{\"origin\": [x, y, z]}, ...]} with at least one sensor");
   if (json["sensors"].size() > 255) fail(path, "more than 255 sensors");
   SensorRig rig;
@@ -91,7 +92,8 @@ SensorRig readSensorRig(const std::string& path) {
         fail(path, where + ": 'rings' must be two whole numbers, first <= last, within 0..65535");
       sensor.rings = std::make_pair(static_cast<int>(rings[0]), static_cast<int>(rings[1]));
       for (const auto& other : rig.sensors)
-        if (other.rings && other.rings->first <= sensor.rings->second && sensor.rings->first <= other.rings->second)
+        if (other.rings && other.rings->first <= sensor.rings->second &&
+            sensor.rings->first <= other.rings->second)
           fail(path, where + ": its rings overlap those of " + other.name);
     }
     rig.sensors.push_back(sensor);
@@ -108,13 +110,15 @@ void applySensorRig(const SensorRig& rig, Frame& frame) {
   if (!frame.sensor_field.empty()) {
     for (std::size_t i = 0; i < frame.size(); ++i) {
       if (frame.sensor_field[i] >= rig.sensors.size())
-        fail(frame.source, "point " + std::to_string(i) + " has sensor " + std::to_string(frame.sensor_field[i]) +
-                               ", but the rig has " + std::to_string(rig.sensors.size()) + " sensors");
+        fail(frame.source, "point " + std::to_string(i) + " has sensor " +
+                               std::to_string(frame.sensor_field[i]) + ", but the rig has " +
+                               std::to_string(rig.sensors.size()) + " sensors");
       sensorOf[i] = static_cast<std::uint8_t>(frame.sensor_field[i]);
     }
   } else if (!frame.ring.empty()) {
     if (std::any_of(rig.sensors.begin(), rig.sensors.end(), [](const auto& s) { return !s.rings; }))
-      fail(frame.source, "the rig's sensors need 'rings' ranges to assign this cloud's points by their ring field");
+      fail(frame.source,
+           "the rig's sensors need 'rings' ranges to assign this cloud's points by their ring field");
     for (std::size_t i = 0; i < frame.size(); ++i) {
       const int ring = frame.ring[i];
       const auto owner = std::find_if(rig.sensors.begin(), rig.sensors.end(), [&](const auto& s) {

@@ -207,7 +207,8 @@ std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& quer
   const auto seenBy = [&](const RangeImage& image, const Eigen::Vector3f& p) {
     const float range = image.rangeTo(p);
     const float seen = image.nearestAround(p, params.visibility.image_window);
-    const float margin = static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range);
+    const float margin =
+        static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range);
     if (!std::isfinite(seen)) return Nothing;
     if (seen > range + margin) return Through;
     if (seen < range - margin) return Nearer;
@@ -218,7 +219,8 @@ std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& quer
     if (outsideJudgedRange(p, querySensors.originOf(query[q]), params)) return Evidence::NotJudged;
     if (matched[q]) return Evidence::Matched;
     Seen best = Nothing;
-    for (const RangeImage& image : reference.images()) best = std::max(best, seenBy(image, p.getVector3fMap()));
+    for (const RangeImage& image : reference.images())
+      best = std::max(best, seenBy(image, p.getVector3fMap()));
     switch (best) {
       case Nothing:
         return Evidence::Unobserved;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <map>
 
 #include "dor/core/Evaluation.hpp"
@@ -13,8 +14,8 @@
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/Report.hpp"
 #include "dor/sim/Scenarios.hpp"
-#include "dor/sim/Sequence.hpp"
 #include "dor/sim/SensorProfile.hpp"
+#include "dor/sim/Sequence.hpp"
 
 using namespace dor;
 
@@ -285,4 +286,34 @@ TEST(KittiAccuracy, Pair01ByRegistrationAndPair02) {
   const auto e02 = evaluate(r02.a.labels, truth, pair02.a.cloud.get());
   EXPECT_GE(e02.sa, 99.5);
   EXPECT_GE(e02.da, 90.0);
+}
+
+// A rig of two sensors stacked half a metre apart, merged into one cloud: judged from one point
+// between them, surfaces near the rig look seen through along rays no sensor cast; judged from
+// each point's own sensor (a range image per sensor), they are kept, the movers still removed.
+TEST(GeneratedScenes, ARigIsJudgedFromEachPointsOwnSensor) {
+  const auto seq =
+      sim::generateScenario("mover-beside-wall", 1, sim::sensorProfile("vlp-32c-dual"), {0.0, 0.5});
+  FramePair pair;
+  pair.a = seq.frames[0].frame;
+  pair.b = seq.frames[1].frame;
+  pair.b_to_a = seq.transformBToA(0, 1);
+  ASSERT_EQ(pair.a.sensor_origins.size(), 2u);
+  ASSERT_EQ(pair.a.point_sensor.size(), pair.a.size());
+  FramePair oneOrigin = pair;
+  for (Frame* f : {&oneOrigin.a, &oneOrigin.b}) {
+    f->sensor_origins.clear();
+    f->point_sensor.clear();
+  }
+  const auto perSensor = runPipeline(pair, PipelineParams{});
+  const auto single = runPipeline(oneOrigin, PipelineParams{});
+  const auto& truth = seq.frames[0].labels;
+  const Evaluation own = evaluate(perSensor.a.labels, truth, pair.a.cloud.get());
+  const Evaluation between = evaluate(single.a.labels, truth, pair.a.cloud.get());
+  std::cout << "static removed: " << own.static_removed << " from each point's sensor, "
+            << between.static_removed << " from one origin; DA " << own.da << " and " << between.da << "\n";
+  EXPECT_LT(static_cast<double>(own.static_removed), 0.8 * static_cast<double>(between.static_removed));
+  EXPECT_GE(own.da, between.da - 1.0);
+  ASSERT_EQ(perSensor.sensor_resolution[0].size(), 2u);
+  EXPECT_EQ(single.sensor_resolution[0].size(), 1u);
 }

@@ -39,7 +39,8 @@ std::string writePcd(const std::string& path, const std::string& field, const st
   out << "VERSION 0.7\nFIELDS x y z " << field << "\nSIZE 4 4 4 2\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH "
       << points << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << points << "\nDATA ascii\n";
   for (int k = 0; k < points; ++k)
-    out << 5 + 0.1 * k << " " << 0.05 * k << " -1 " << values[static_cast<std::size_t>(k) % values.size()] << "\n";
+    out << 5 + 0.1 * k << " " << 0.05 * k << " -1 " << values[static_cast<std::size_t>(k) % values.size()]
+        << "\n";
   return path;
 }
 
@@ -105,8 +106,8 @@ TEST(SensorRig, ABadRigFileIsAnErrorNamingTheFileAndTheProblem) {
 TEST(SensorRig, EachPointsSensorComesFromItsRingField) {
   TempDir dir;
   const std::string rig = write(dir / "rig.json", kTwoSensors);
-  const FramePair pair =
-      loadFramePair(rigSpec(writePcd(dir / "a.pcd", "ring", {3, 40}), writePcd(dir / "b.pcd", "ring", {63}), rig));
+  const FramePair pair = loadFramePair(
+      rigSpec(writePcd(dir / "a.pcd", "ring", {3, 40}), writePcd(dir / "b.pcd", "ring", {63}), rig));
   ASSERT_EQ(pair.a.sensor_origins.size(), 2u);
   EXPECT_TRUE(pair.a.sensor_origins[1].isApprox(Eigen::Vector3f(0.1f, 0, -0.5f)));
   ASSERT_EQ(pair.a.point_sensor.size(), pair.a.size());
@@ -128,7 +129,8 @@ TEST(SensorRig, ASensorFieldWinsAndMustNameASensorOfTheRig) {
   EXPECT_EQ(pair.a.point_sensor[1], 0);
   const std::string beyond = writePcd(dir / "beyond.pcd", "sensor", {0, 2});
   const std::string error = loadError(rigSpec(beyond, dir / "b.pcd", rig));
-  EXPECT_NE(error.find(beyond + ": point 1 has sensor 2, but the rig has 2 sensors"), std::string::npos) << error;
+  EXPECT_NE(error.find(beyond + ": point 1 has sensor 2, but the rig has 2 sensors"), std::string::npos)
+      << error;
 }
 
 TEST(SensorRig, ACloudWithoutItsPointsSensorsIsAnErrorNamingIt) {
@@ -144,7 +146,8 @@ TEST(SensorRig, ACloudWithoutItsPointsSensorsIsAnErrorNamingIt) {
   // A ring no sensor holds.
   const std::string outside = writePcd(dir / "outside.pcd", "ring", {0, 64});
   error = loadError(rigSpec(outside, outside, rig));
-  EXPECT_NE(error.find(outside + ": point 1 has ring 64, which no sensor of the rig holds"), std::string::npos)
+  EXPECT_NE(error.find(outside + ": point 1 has ring 64, which no sensor of the rig holds"),
+            std::string::npos)
       << error;
   // A rig gives the origins: a sensor origin besides it is refused.
   InputSpec both = rigSpec(writePcd(dir / "a.pcd", "ring", {0}), dir / "a.pcd", rig);

@@ -86,7 +86,8 @@ TEST(Stages, OctreeChangeFlagsOnlyTheMovedBox) {
   addBox(a, {0, 8, 0}, {4, 2, 1.5f}, 0.1f);
   addBox(b, {10, 0, 0}, {4, 2, 1.5f}, 0.1f);
   addBox(b, {0, 13, 0}, {4, 2, 1.5f}, 0.1f);  // moved 5 m
-  const auto evidence = octreeChange(a, finiteIndices(a), b, finiteIndices(b), ChangeParams{}, FrameSensors{});
+  const auto evidence =
+      octreeChange(a, finiteIndices(a), b, finiteIndices(b), ChangeParams{}, FrameSensors{});
   std::size_t displacedStatic = 0, displacedMoving = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {
     if (evidence[i] != Evidence::Vacated) continue;
@@ -101,7 +102,8 @@ TEST(Stages, ChangeDetectionRespectsMaxRange) {
   addBox(a, {60, 0, 0}, {1, 1, 1}, 0.2f);
   ChangeParams p;
   p.max_range = 50;
-  for (auto e : octreeChange(a, finiteIndices(a), b, {}, p, FrameSensors{})) EXPECT_EQ(e, Evidence::NotJudged);
+  for (auto e : octreeChange(a, finiteIndices(a), b, {}, p, FrameSensors{}))
+    EXPECT_EQ(e, Evidence::NotJudged);
   for (auto e :
        visibilityChange(a, finiteIndices(a), b, finiteIndices(b), p, {0, 0, 0}, {0, 0, 0}, ScanResolution{}))
     EXPECT_EQ(e, Evidence::NotJudged);
@@ -198,7 +200,7 @@ TEST(Stages, RangeImageFindsEveryPointWithinTheDistanceAsABruteForceSearchDoes) 
     }
   }
   for (const Eigen::Vector3f& q : {Eigen::Vector3f(0, 0, 0), Eigen::Vector3f(0, 0, 5.2f),
-                                  Eigen::Vector3f(0, 0, -4.9f), Eigen::Vector3f(-10, 0, 0.05f)})
+                                   Eigen::Vector3f(0, 0, -4.9f), Eigen::Vector3f(-10, 0, 0.05f)})
     EXPECT_TRUE(image.hasPointWithin(q, 0.3f)) << q.transpose();
   EXPECT_GT(found, queries / 4);  // both answers were asked for
   EXPECT_LT(found, queries * 3 / 4);

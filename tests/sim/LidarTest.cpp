@@ -113,6 +113,8 @@ TEST(Lidar, FrameFieldsAndReflectance) {
     const auto& f = seq.frames[i];
     EXPECT_TRUE(f.frame.has_intensity);
     EXPECT_EQ(f.frame.sensor_origin, Eigen::Vector3f::Zero());
+    EXPECT_TRUE(f.frame.sensor_origins.empty());  // one sensor: no per-point sensor
+    EXPECT_TRUE(f.frame.point_sensor.empty());
     ASSERT_TRUE(f.frame.timestamp);
     EXPECT_DOUBLE_EQ(*f.frame.timestamp, f.time);
     EXPECT_EQ(f.frame.source, "demo seed 1 frame " + std::to_string(i));

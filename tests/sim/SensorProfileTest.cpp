@@ -88,6 +88,15 @@ TEST(SensorProfile, DualRigMergesBothSensorsIntoOneCloud) {
   EXPECT_GT(f.sensor_points[0], 20000u);
   EXPECT_GT(f.sensor_points[1], 20000u);
   EXPECT_TRUE(f.frame.sensor_origin.isApprox(Eigen::Vector3f(0.05f, 0.0f, -0.25f)));
+  // Each point keeps its sensor, each sensor its origin: visibility is judged from them.
+  ASSERT_EQ(f.frame.sensor_origins.size(), 2u);
+  EXPECT_TRUE(f.frame.sensor_origins[0].isZero());
+  EXPECT_TRUE(f.frame.sensor_origins[1].isApprox(Eigen::Vector3f(0.1f, 0.0f, -0.5f)));
+  ASSERT_EQ(f.frame.point_sensor.size(), f.frame.size());
+  EXPECT_EQ(static_cast<std::size_t>(std::count(f.frame.point_sensor.begin(), f.frame.point_sensor.end(), 1)),
+            f.sensor_points[1]);
+  EXPECT_EQ(f.frame.point_sensor[f.sensor_points[0] - 1], 0);
+  EXPECT_EQ(f.frame.point_sensor[f.sensor_points[0]], 1);
 
   const Eigen::Isometry3d lower_from_upper = dual.rig[0].pose.inverse();
   const auto table = beamElevations(dual.rig[0].lidar);

@@ -195,7 +195,8 @@ std::string matrixMarkdown(const MatrixResult& result, int worst) {
      << "Seeds " << joinedNumbers(spec.seeds) << ", gaps " << joinedNumbers(spec.gaps) << " s: " << all.size()
      << " cells, " << result.runs.size() << " frame pairs, " << fixed(result.wall_seconds, 0)
      << " s wall time (" << fixed(result.cpu_seconds, 0)
-     << " s of CPU). Pipeline parameters: " << paramsLine(spec) << ", the same for every sensor (each frame's resolution estimated from its points).\n\n"
+     << " s of CPU). Pipeline parameters: " << paramsLine(spec)
+     << ", the same for every sensor (each frame's resolution estimated from its points).\n\n"
      << "SA: share of static points kept; DA: share of the points of movers at >= " << spec.slow_speed
      << " m/s (over the gap) removed, DA slow the same for slower movers (not in SA, DA, IoU or objects); "
         "AA = sqrt(SA DA); IoU of the moving points; objects: instances with >= 15 points within 30 m in "

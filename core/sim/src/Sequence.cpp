@@ -75,9 +75,11 @@ GeneratedFrame castFrame(const SceneConfig& config, const Scene& scene, const Ei
   if (!config.rig.empty()) {
     // Each point judged from its own sensor.
     g.frame.sensor_origins.push_back(Eigen::Vector3f::Zero());
-    for (const auto& sensor : config.rig) g.frame.sensor_origins.push_back(sensor.pose.translation().cast<float>());
+    for (const auto& sensor : config.rig)
+      g.frame.sensor_origins.push_back(sensor.pose.translation().cast<float>());
     for (std::size_t k = 0; k < g.sensor_points.size(); ++k)
-      g.frame.point_sensor.insert(g.frame.point_sensor.end(), g.sensor_points[k], static_cast<std::uint8_t>(k));
+      g.frame.point_sensor.insert(g.frame.point_sensor.end(), g.sensor_points[k],
+                                  static_cast<std::uint8_t>(k));
   }
   g.frame.timestamp = time;
   g.frame.source = source + " frame " + std::to_string(index);

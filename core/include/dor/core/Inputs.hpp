@@ -20,8 +20,8 @@ struct InputSpec {
   // A rig file (SensorRig.hpp): the frames come from several sensors, each point judged from its
   // own. Not together with sensor_origin.
   std::string rig;
-  std::string imu;                               // CSV of angular rate and velocity (see readImuCsv)
-  std::optional<double> time_a, time_b;          // s, frame times for the IMU (default: times.txt)
+  std::string imu;                       // CSV of angular rate and velocity (see readImuCsv)
+  std::optional<double> time_a, time_b;  // s, frame times for the IMU (default: times.txt)
   // Registration of B to A: Auto registers when no transform, pose or IMU is given (instead of
   // identity); Refine also refines a given one; Off never registers (the given transform, or
   // identity); Register registers from identity, ignoring a given transform; Identity takes

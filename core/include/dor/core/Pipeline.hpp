@@ -92,7 +92,8 @@ struct PipelineResult {
   // m, how the static background appears to move from A to B (the median shift of the clusters
   // tracked between the frames): near zero when B-to-A is right.
   Eigen::Vector2f background_shift = Eigen::Vector2f::Zero();
-  std::array<ScanResolution, 2> resolution;  // of A and B (a rig's first sensor), as the change stage used them
+  std::array<ScanResolution, 2>
+      resolution;  // of A and B (a rig's first sensor), as the change stage used them
   std::array<std::vector<ScanResolution>, 2> sensor_resolution;  // of each sensor of A and of B
 
   std::size_t count(const FrameLabels& f, PointLabel label) const;

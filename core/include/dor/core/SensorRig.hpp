@@ -19,7 +19,9 @@ struct FrameSensors {
 
   std::size_t count() const { return origins.size(); }
   int sensorOf(int point) const { return of.empty() ? 0 : of[static_cast<std::size_t>(point)]; }
-  const Eigen::Vector3f& originOf(int point) const { return origins[static_cast<std::size_t>(sensorOf(point))]; }
+  const Eigen::Vector3f& originOf(int point) const {
+    return origins[static_cast<std::size_t>(sensorOf(point))];
+  }
   // The sensor that measured most of `members`, the lowest index on a tie.
   int dominant(const Indices& members) const;
   // `indices` by sensor, each in the order given.
