@@ -12,6 +12,7 @@
 #endif
 
 namespace dor::ui {
+#ifndef DOR_HAVE_BAG
 namespace {
 
 [[noreturn]] void unsupported(const QString& file) {
@@ -21,6 +22,7 @@ namespace {
 }
 
 }  // namespace
+#endif
 
 bool bagsSupported() {
 #ifdef DOR_HAVE_BAG
