@@ -2,8 +2,8 @@
 # DOR set-up: installs what is missing (Debian 12, as root), configures, builds, then
 #   scripts/dor.sh run   opens dor-gui on the built-in demo scene (without a display: renders
 #                        its views headless and prints where the images are)
-#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); with CHECKS=1 also the
-#                        sanitizer builds and the fuzzers (see checks() below)
+#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); with CI=true (as on CI) or
+#                        CHECKS=1 also the sanitizer builds and the fuzzers (see checks() below)
 #   scripts/dor.sh build only builds
 # BUILD_DIR (default: build) and JOBS (default: nproc) can be set in the environment.
 set -euo pipefail
@@ -51,24 +51,74 @@ with_display() {
   fi
 }
 
-# The checks CHECKS=1 adds to the tests, each in its own build folder next to $build:
-# - AddressSanitizer + UndefinedBehaviorSanitizer (clang): the core, the CLI, the GUI, their
-#   tests and the fuzz targets, every test run; then every fuzz target for FUZZ_TIME s (60);
-# - ThreadSanitizer: the tests of the core's parallel stages (tests/sanitizers).
+# Phase times, printed at the end (and when a phase fails) so that a CI log shows where the time went.
+phase_names=() phase_times=() phase_name="" phase_start=$SECONDS
+phase() {
+  end_phase
+  phase_name=$1 phase_start=$SECONDS
+  echo "== $1"
+}
+end_phase() {
+  [ -n "$phase_name" ] || return 0
+  phase_names+=("$phase_name") phase_times+=($((SECONDS - phase_start)))
+  phase_name=""
+}
+print_phases() {
+  end_phase
+  [ ${#phase_names[@]} -gt 0 ] || return 0
+  echo "== time per phase:"
+  for i in "${!phase_names[@]}"; do printf '%6d s  %s\n' "${phase_times[$i]}" "${phase_names[$i]}"; done
+  printf '%6d s  total\n' "$SECONDS"
+}
+trap print_phases EXIT
+
+# What the sanitizer builds share: clang (the fuzzers need it), -O1 (half the compile time of
+# -O3, and what the sanitizers' documentation suggests), line tables for the reports, no
+# benchmarks.
+sanitizer_build_options=(
+  -DCMAKE_BUILD_TYPE=Release
+  "-DCMAKE_C_FLAGS_RELEASE=-O1 -gline-tables-only -DNDEBUG"
+  "-DCMAKE_CXX_FLAGS_RELEASE=-O1 -gline-tables-only -DNDEBUG"
+  -DDOR_BUILD_BENCH=OFF
+)
+configure_with_clang() {
+  CC=clang-14 CXX=clang++-14 cmake -S "$root" "${sanitizer_build_options[@]}" "$@" >/dev/null
+}
+
+# The checks that CI (CI=true) and CHECKS=1 add to the tests, each in its own folder next to $build:
+# - AddressSanitizer + UndefinedBehaviorSanitizer: the core, the CLI, the GUI and their tests,
+#   every test run (the GUI's under Xvfb); LeakSanitizer's suppressions, for third-party leaks
+#   only, are in tests/sanitizers/lsan.supp;
+# - the libFuzzer targets (ASan + UBSan, coverage on the core), each for FUZZ_TIME s (60), two at
+#   a time on two cores (scripts/fuzz.sh);
+# - ThreadSanitizer: the tests of the core's parallel stages and of the GUI's background runner
+#   (tests/sanitizers), only those targets built.
 checks() {
-  local asan=$build-asan tsan=$build-tsan
-  echo "== AddressSanitizer + UndefinedBehaviorSanitizer in $asan"
-  CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$asan" -DCMAKE_BUILD_TYPE=Release \
-    -DDOR_SANITIZE=address,undefined -DDOR_BUILD_FUZZERS=ON -DDOR_BUILD_BENCH=OFF
+  local asan=$build-asan tsan=$build-tsan fuzz=$build-fuzz
+  local supp=$root/tests/sanitizers
+  phase "ASan+UBSan: build (core, CLI, GUI, tests) in $asan"
+  configure_with_clang -B "$asan" -DDOR_SANITIZE=address,undefined
   cmake --build "$asan" -j "$jobs"
-  (cd "$asan" && ASAN_OPTIONS=detect_leaks=1 with_display ctest --output-on-failure -j "$jobs")
-  echo "== fuzzing"
-  FUZZ_BUILD_DIR=$asan "$root/scripts/fuzz.sh" "${FUZZ_TIME:-60}"
-  echo "== ThreadSanitizer in $tsan"
-  CC=clang-14 CXX=clang++-14 cmake -S "$root" -B "$tsan" -DCMAKE_BUILD_TYPE=Release \
-    -DDOR_SANITIZE=thread -DDOR_BUILD_GUI=OFF -DDOR_BUILD_BENCH=OFF
-  cmake --build "$tsan" -j "$jobs" --target dor_tsan_tests
+  phase "ASan+UBSan: every test"
+  (cd "$asan" &&
+    ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1 \
+    LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0 \
+    UBSAN_OPTIONS=print_stacktrace=1 \
+    with_display ctest --output-on-failure -j "$jobs")
+  phase "fuzzers: build in $fuzz"
+  if [ ! -f "$fuzz/CMakeCache.txt" ]; then
+    configure_with_clang -B "$fuzz" -DDOR_SANITIZE=address,undefined -DDOR_BUILD_FUZZERS=ON \
+      -DDOR_BUILD_GUI=OFF -DDOR_BUILD_TESTS=OFF
+  fi
+  cmake --build "$fuzz" -j "$jobs" --target dor_fuzzers
+  phase "fuzzers: each for ${FUZZ_TIME:-60} s, $jobs at a time"
+  FUZZ_BUILD_DIR=$fuzz "$root/scripts/fuzz.sh" "${FUZZ_TIME:-60}"
+  phase "ThreadSanitizer: build of its tests in $tsan"
+  configure_with_clang -B "$tsan" -DDOR_SANITIZE=thread -DDOR_BUILD_GUI=OFF
+  cmake --build "$tsan" -j "$jobs" --target dor_tsan_tests dor_tsan_gui_tests
+  phase "ThreadSanitizer: the tests of the parallel stages and the GUI's runner"
   (cd "$tsan" && ctest --output-on-failure -j "$jobs" -L tsan)
+  end_phase
 }
 
 case "$mode" in
@@ -96,10 +146,12 @@ case "$mode" in
     ;;
   test)
     install_missing
+    phase "build in $build"
     configure_and_build
+    phase "every test"
     (cd "$build" && with_display ctest --output-on-failure -j "$jobs")
-    # Not yet on every CI run: their time on a 2-core runner is still to be fitted in the budget.
-    if [ "${CHECKS:-}" = 1 ]; then checks; fi
+    end_phase
+    if [ "${CI:-}" = true ] || [ "${CHECKS:-}" = 1 ]; then checks; fi
     ;;
   *)
     echo "usage: scripts/dor.sh [build|run|test]" >&2
