@@ -10,12 +10,21 @@ extern "C" const char* __tsan_default_options() {
 }
 
 extern "C" const char* __tsan_default_suppressions() {
+  // The build keeps line tables, so that inlined frames are reported as themselves: a template
+  // of TBB's headers is named by its file, and DOR's code inlined into it stays DOR's own frame.
   return
-      // TBB's task objects and wait nodes, spawned on one thread, run, stolen and freed on others,
-      // and the stack memory they lived in, reused after the wait that libtbb orders.
+      // TBB's task objects and wait nodes, spawned on one thread, run, stolen and freed on others.
       "race_top:tbb::detail::\n"
+      "race_top:/oneapi/tbb/partitioner.h\n"
+      "race_top:/oneapi/tbb/parallel_for.h\n"
+      // A wait's completion count (wait_context), counted down by the thread that ran the last task
+      // while it lives on the waiting thread's stack, which is reused after the wait returns.
+      "race:/oneapi/tbb/detail/_task.h\n"
       // TBB's parallel sort: std::sort on the parts it hands from thread to thread.
       "race:tbb::detail::d1::quick_sort_\n"
+      // A queued signal's arguments (the runner's stage names): Qt frees them on the receiving
+      // thread once their shared count, kept in Qt's code, drops to zero.
+      "race:QMetaType::destroy\n"
       // PCL's io pulls in OpenNI2, whose library constructor unlocks a mutex it never locked.
       "mutex:libOpenNI2.so\n";
 }
