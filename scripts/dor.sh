@@ -56,7 +56,7 @@ phase_names=() phase_times=() phase_name="" phase_start=$SECONDS
 phase() {
   end_phase
   phase_name=$1 phase_start=$SECONDS
-  echo "== $1"
+  echo "== $(date +%T) $1"
 }
 end_phase() {
   [ -n "$phase_name" ] || return 0

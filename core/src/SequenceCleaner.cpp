@@ -2,7 +2,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -435,38 +434,34 @@ MergeSummary mergeCleanedSequence(const std::shared_ptr<const ScanSequence>& seq
   if (posed) {
     VoxelMap staticMap(options.map_voxel), dynamicMap(options.map_voxel);
     struct Split {
-      Eigen::Matrix4d toMap;
+      Eigen::Matrix4d toMap = Eigen::Matrix4d::Identity();
       Cloud::Ptr kept, removed;
     };
-    std::size_t next = options.first;
-    // Scans are read and split in parallel, and added to the maps in order, so that the sums
-    // (and so the bytes of the maps) do not depend on the threads.
-    tbb::parallel_pipeline(
-        2 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency()),
-        tbb::make_filter<void, std::size_t>(tbb::filter_mode::serial_in_order,
-                                            [&](tbb::flow_control& fc) -> std::size_t {
-                                              if (next > options.last) fc.stop();
-                                              return next++;
-                                            }) &
-            tbb::make_filter<std::size_t, Split>(
-                tbb::filter_mode::parallel,
-                [&](std::size_t i) {
-                  const Frame frame = sequence->readScan(i);
-                  const auto path = layout.labels(sequence->scanName(i)).string();
-                  PipelineResult labelled;
-                  labelled.a.labels = readLabels(path);
-                  if (labelled.a.labels.size() != frame.size())
-                    throw std::runtime_error(path + ": " + std::to_string(labelled.a.labels.size()) +
-                                             " labels for the " + std::to_string(frame.size()) +
-                                             " points of " + frame.source);
-                  return Split{*scanToMap(*sequence, options.first, i),
-                               labelled.staticScene(frame, params.keep_noise),
-                               labelled.removedPoints(frame, params.keep_noise)};
-                }) &
-            tbb::make_filter<Split, void>(tbb::filter_mode::serial_in_order, [&](const Split& split) {
-              staticMap.add(*split.kept, split.toMap);
-              dynamicMap.add(*split.removed, split.toMap);
-            }));
+    const auto split = [&](std::size_t i) {
+      const Frame frame = sequence->readScan(i);
+      const auto path = layout.labels(sequence->scanName(i)).string();
+      PipelineResult labelled;
+      labelled.a.labels = readLabels(path);
+      if (labelled.a.labels.size() != frame.size())
+        throw std::runtime_error(path + ": " + std::to_string(labelled.a.labels.size()) + " labels for the " +
+                                 std::to_string(frame.size()) + " points of " + frame.source);
+      return Split{*scanToMap(*sequence, options.first, i), labelled.staticScene(frame, params.keep_noise),
+                   labelled.removedPoints(frame, params.keep_noise)};
+    };
+    // Scans are read and split in parallel, a batch at a time, and added to the maps in order on
+    // this thread, so that the sums (and so the bytes of the maps) do not depend on the threads.
+    // A parallel_for rather than a parallel_pipeline: ThreadSanitizer sees the order libtbb gives
+    // the one and not the other, whose serial stages it reports as races.
+    const std::size_t batch = 2 * static_cast<std::size_t>(tbb::this_task_arena::max_concurrency());
+    std::vector<Split> splits;
+    for (std::size_t first = options.first; first <= options.last; first += batch) {
+      splits.assign(std::min(batch, options.last - first + 1), Split{});
+      tbb::parallel_for(std::size_t{0}, splits.size(), [&](std::size_t k) { splits[k] = split(first + k); });
+      for (const Split& s : splits) {
+        staticMap.add(*s.kept, s.toMap);
+        dynamicMap.add(*s.removed, s.toMap);
+      }
+    }
     const auto notVotedOut = [&](const VoxelKey& voxel, std::uint32_t kept) {
       const double removed = dynamicMap.count(voxel);
       return !(merge.map_vote > 0 && removed >= merge.map_vote * (removed + kept));
