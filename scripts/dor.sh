@@ -100,11 +100,17 @@ checks() {
   configure_with_clang -B "$asan" -DDOR_SANITIZE=address,undefined
   cmake --build "$asan" -j "$jobs"
   phase "ASan+UBSan: every test"
-  (cd "$asan" &&
-    ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1 \
-    LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0 \
-    UBSAN_OPTIONS=print_stacktrace=1 \
-    with_display ctest --output-on-failure -j "$jobs")
+  (
+    cd "$asan"
+    export ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1
+    export LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0
+    export UBSAN_OPTIONS=print_stacktrace=1
+    ctest --output-on-failure -j "$jobs" -LE gui
+    # Mesa's GL driver, loaded for good, so that LeakSanitizer finds what it keeps (see lsan.supp).
+    local gl_driver
+    gl_driver=$(find /usr/lib/*/dri -name swrast_dri.so 2>/dev/null | head -1)
+    LD_PRELOAD=$gl_driver with_display ctest --output-on-failure -j "$jobs" -L gui
+  )
   phase "fuzzers: build in $fuzz"
   if [ ! -f "$fuzz/CMakeCache.txt" ]; then
     configure_with_clang -B "$fuzz" -DDOR_SANITIZE=address,undefined -DDOR_BUILD_FUZZERS=ON \

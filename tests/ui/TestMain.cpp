@@ -9,6 +9,7 @@
 #include <QStandardPaths>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
+#include <QTest>
 #include <cstdlib>
 #include <memory>
 
@@ -40,5 +41,9 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName("DOR-test");
   QApplication::setApplicationName("dor-gui-test");
-  return RUN_ALL_TESTS();
+  const int result = RUN_ALL_TESTS();
+  // Animations that Qt starts on its own (a line edit's clear button fading in) delete themselves
+  // when they end: let them, so that LeakSanitizer finds only what the tests leave behind.
+  QTest::qWait(250);
+  return result;
 }
