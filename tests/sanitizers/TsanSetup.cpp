@@ -13,10 +13,10 @@ extern "C" const char* __tsan_default_suppressions() {
   // The build keeps line tables, so that inlined frames are reported as themselves: a template
   // of TBB's headers is named by its file, and DOR's code inlined into it stays DOR's own frame.
   return
-      // TBB's task objects and wait nodes, spawned on one thread, run, stolen and freed on others.
+      // TBB's task objects, ranges and wait nodes, spawned on one thread, run, stolen and freed
+      // on others: a report whose innermost frame is in TBB's headers or library is about them.
       "race_top:tbb::detail::\n"
-      "race_top:/oneapi/tbb/partitioner.h\n"
-      "race_top:/oneapi/tbb/parallel_for.h\n"
+      "race_top:/oneapi/tbb/\n"
       // A wait's completion count (wait_context), counted down by the thread that ran the last task
       // while it lives on the waiting thread's stack, which is reused after the wait returns.
       "race:/oneapi/tbb/detail/_task.h\n"
