@@ -33,12 +33,14 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 
 run_target() {
-  local t=$1 dict=()
+  local t=$1 dict=() regressions=()
   [ -f "$fuzz/seeds/$t.dict" ] && dict=(-dict="$fuzz/seeds/$t.dict")
+  # The reproducers of bugs found earlier start each run too.
+  [ -d "$root/tests/fuzz/regressions/$t" ] && regressions=("$root/tests/fuzz/regressions/$t")
   mkdir -p "$fuzz/corpus/$t"
   local rc=0
   "$build/bin/fuzz_$t" -max_total_time="$time" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-    -artifact_prefix="$fuzz/crashes/$t-" "${dict[@]}" "$fuzz/corpus/$t" "$fuzz/seeds/$t" \
+    -artifact_prefix="$fuzz/crashes/$t-" "${dict[@]}" "$fuzz/corpus/$t" "$fuzz/seeds/$t" "${regressions[@]}" \
     >"$fuzz/logs/$t.log" 2>&1 || rc=$?
   echo "$rc" >"$fuzz/logs/$t.rc"
 }

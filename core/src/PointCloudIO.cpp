@@ -206,6 +206,13 @@ PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size, std::size
     pointSize += static_cast<std::uint64_t>(h.sizes[i]) * h.counts[i];
   }
   const std::uint64_t remaining = size - h.dataOffset;
+  // PCL's reader takes data that begins with COLUMNS (the old name of FIELDS) for a header line
+  // and then reads out of bounds (found by fuzz_pcd, tests/fuzz/regressions/pcd).
+  char start[8] = {};
+  if (in.read(start, 7) && std::string(start) == "COLUMNS")
+    fail(path, "PCD data begins with COLUMNS, which PCL would read as a header line");
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(h.dataOffset));
   if (h.data == "binary") {
     if (h.points > remaining / std::max<std::uint64_t>(pointSize, 1))
       fail(path, "PCD header claims " + std::to_string(h.points) + " points but the file holds " +
