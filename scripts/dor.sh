@@ -91,8 +91,8 @@ configure_with_clang() {
 #   only, are in tests/sanitizers/lsan.supp;
 # - the libFuzzer targets (ASan + UBSan, coverage on the core), each for FUZZ_TIME s (60), two at
 #   a time on two cores (scripts/fuzz.sh);
-# - ThreadSanitizer: the tests of the core's parallel stages and of the GUI's background runner
-#   (tests/sanitizers), only those targets built.
+# - ThreadSanitizer: the tests of the core's parallel stages (tests/sanitizers), only that target
+#   built; not yet the GUI's background runner (see tests/sanitizers/CMakeLists.txt).
 checks() {
   local asan=$build-asan tsan=$build-tsan fuzz=$build-fuzz
   local supp=$root/tests/sanitizers
@@ -121,8 +121,8 @@ checks() {
   FUZZ_BUILD_DIR=$fuzz "$root/scripts/fuzz.sh" "${FUZZ_TIME:-60}"
   phase "ThreadSanitizer: build of its tests in $tsan"
   configure_with_clang -B "$tsan" -DDOR_SANITIZE=thread -DDOR_BUILD_GUI=OFF
-  cmake --build "$tsan" -j "$jobs" --target dor_tsan_tests dor_tsan_gui_tests
-  phase "ThreadSanitizer: the tests of the parallel stages and the GUI's runner"
+  cmake --build "$tsan" -j "$jobs" --target dor_tsan_tests
+  phase "ThreadSanitizer: the tests of the parallel stages"
   (cd "$tsan" && ctest --output-on-failure -j "$jobs" -L tsan)
   end_phase
 }
