@@ -206,11 +206,15 @@ PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size, std::size
     pointSize += static_cast<std::uint64_t>(h.sizes[i]) * h.counts[i];
   }
   const std::uint64_t remaining = size - h.dataOffset;
-  // PCL's reader takes data that begins with COLUMNS (the old name of FIELDS) for a header line
-  // and then reads out of bounds (found by fuzz_pcd, tests/fuzz/regressions/pcd).
-  char start[8] = {};
-  if (in.read(start, 7) && std::string(start) == "COLUMNS")
-    fail(path, "PCD data begins with COLUMNS, which PCL would read as a header line");
+  // PCL's reader takes data that begins with a header keyword (FIELDS, COLUMNS, ...) for one
+  // more header line, and then reads out of bounds or asks for terabytes (found by fuzz_pcd,
+  // tests/fuzz/regressions/pcd).
+  std::string start(9, '\0');
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  for (const char* key : {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT",
+                          "POINTS", "DATA", "VERSION"})
+    if (start.rfind(key, 0) == 0)
+      fail(path, std::string("PCD data begins with ") + key + ", which PCL would read as a header line");
   in.clear();
   in.seekg(static_cast<std::streamoff>(h.dataOffset));
   if (h.data == "binary") {
