@@ -88,7 +88,8 @@ configure_with_clang() {
 # The checks that CI (CI=true) and CHECKS=1 add to the tests, each in its own folder next to $build:
 # - AddressSanitizer + UndefinedBehaviorSanitizer: the core, the CLI, the GUI and their tests,
 #   every test run (the GUI's under Xvfb); LeakSanitizer's suppressions, for third-party leaks
-#   only, are in tests/sanitizers/lsan.supp;
+#   only, are in tests/sanitizers/lsan.supp. All of them, as the phases add up to about the
+#   60-minute budget on an idle 2-core runner (README, Testing: each phase's time);
 # - the libFuzzer targets (ASan + UBSan, coverage on the core), each for FUZZ_TIME s (60), two at
 #   a time on two cores (scripts/fuzz.sh);
 # - ThreadSanitizer: the tests of the core's parallel stages (tests/sanitizers), only that target
