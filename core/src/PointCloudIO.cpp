@@ -263,6 +263,17 @@ PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size, std::size
     pointSize += static_cast<std::uint64_t>(h.sizes[i]) * h.counts[i];
   }
   const std::uint64_t remaining = size - h.dataOffset;
+  // PCL's reader takes data that begins with a header keyword (FIELDS, COLUMNS, ...) for one
+  // more header line, and then reads out of bounds or asks for terabytes (found by fuzz_pcd,
+  // tests/fuzz/regressions/pcd).
+  std::string start(9, '\0');
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  for (const char* key : {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT",
+                          "POINTS", "DATA", "VERSION"})
+    if (start.rfind(key, 0) == 0)
+      fail(path, std::string("PCD data begins with ") + key + ", which PCL would read as a header line");
+  in.clear();
+  in.seekg(static_cast<std::streamoff>(h.dataOffset));
   if (h.data == "binary") {
     if (h.points > remaining / std::max<std::uint64_t>(pointSize, 1))
       fail(path, "PCD header claims " + std::to_string(h.points) + " points but the file holds " +
