@@ -2,8 +2,8 @@
 # DOR set-up: installs what is missing (Debian 12, as root), configures, builds, then
 #   scripts/dor.sh run   opens dor-gui on the built-in demo scene (without a display: renders
 #                        its views headless and prints where the images are)
-#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); with CI=true (as on CI) or
-#                        CHECKS=1 also the sanitizer builds and the fuzzers (see checks() below)
+#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); with CHECKS=1 also the
+#                        sanitizer builds and the fuzzers (see checks() below)
 #   scripts/dor.sh build only builds
 # BUILD_DIR (default: build) and JOBS (default: nproc) can be set in the environment.
 set -euo pipefail
@@ -85,7 +85,9 @@ configure_with_clang() {
   CC=clang-14 CXX=clang++-14 cmake -S "$root" "${sanitizer_build_options[@]}" "$@" >/dev/null
 }
 
-# The checks that CI (CI=true) and CHECKS=1 add to the tests, each in its own folder next to $build:
+# The checks that CHECKS=1 adds to the tests, each in its own folder next to $build. Not yet on
+# every CI run: their sum, measured phase by phase, is about the whole CI budget (README, Testing),
+# and no clean-clone run of them has been timed.
 # - AddressSanitizer + UndefinedBehaviorSanitizer: the core, the CLI, the GUI and their tests,
 #   every test run (the GUI's under Xvfb); LeakSanitizer's suppressions, for third-party leaks
 #   only, are in tests/sanitizers/lsan.supp. All of them, as the phases add up to about the
@@ -158,7 +160,7 @@ case "$mode" in
     phase "every test"
     (cd "$build" && with_display ctest --output-on-failure -j "$jobs")
     end_phase
-    if [ "${CI:-}" = true ] || [ "${CHECKS:-}" = 1 ]; then checks; fi
+    if [ "${CHECKS:-}" = 1 ]; then checks; fi
     ;;
   *)
     echo "usage: scripts/dor.sh [build|run|test]" >&2
