@@ -8,12 +8,14 @@
 #include <limits>
 #include <random>
 
+#include "InputsTestUtil.hpp"
 #include "dor/core/Inputs.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/sim/Sequence.hpp"
 
 namespace fs = std::filesystem;
 using namespace dor;
+using dor::test::loadError;
 
 namespace {
 
@@ -40,15 +42,6 @@ InputSpec specOf(const TempDir& dir, const std::string& a = "a.bin") {
   spec.b = dir / "b.bin";
   spec.align = InputSpec::Align::Off;
   return spec;
-}
-
-std::string loadError(const InputSpec& spec) {
-  try {
-    loadFramePair(spec);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace

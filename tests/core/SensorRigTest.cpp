@@ -6,12 +6,14 @@
 #include <fstream>
 #include <random>
 
+#include "InputsTestUtil.hpp"
 #include "dor/core/Inputs.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/SensorRig.hpp"
 
 namespace fs = std::filesystem;
 using namespace dor;
+using dor::test::loadError;
 
 namespace {
 
@@ -51,15 +53,6 @@ InputSpec rigSpec(const std::string& a, const std::string& b, const std::string&
   spec.rig = rig;
   spec.align = InputSpec::Align::Off;
   return spec;
-}
-
-std::string loadError(const InputSpec& spec) {
-  try {
-    loadFramePair(spec);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace
