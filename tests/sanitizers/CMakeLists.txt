@@ -1,10 +1,6 @@
-# ThreadSanitizer (DOR_SANITIZE=thread): the tests of the core's parallel stages (the map merge of
-# dor clean included), built from their sources here so that a TSan build compiles only what they
-# need (no other test, no GUI, no VTK).
-# Left out: the GUI's runner (ui/src/LiveRunner.cpp). TSan reports each job it queues to its worker
-# as a race, as Qt's event-queue lock is invisible to it; handing jobs over through a std::mutex
-# instead satisfies TSan but made Storm.FiveHundredChangesInFlightEndOnWhatAFreshRunShows fail
-# (see git show c3ada31), so it waits for that to be understood.
+# ThreadSanitizer (DOR_SANITIZE=thread): the tests of the core's parallel stages and of the GUI's
+# background runner, built from their sources here so that a TSan build compiles only what they
+# need (no other test, no GUI widgets, no VTK).
 # TsanSetup.cpp holds TSan's options and suppressions and loads the collector that shows TSan what
 # libtbb orders (TbbTsanAnnotations.c). scripts/dor.sh checks runs them: ctest -L tsan.
 include(GoogleTest)
@@ -26,3 +22,22 @@ add_dependencies(dor_tsan_tests dor_tbb_tsan)
 gtest_discover_tests(dor_tsan_tests DISCOVERY_TIMEOUT 120
   PROPERTIES LABELS tsan TIMEOUT 1200)
 
+# The GUI's background runner (ui/src/LiveRunner.cpp) needs only Qt Core and an event loop.
+find_package(Qt5 5.12 REQUIRED COMPONENTS Core Test)
+add_executable(dor_tsan_gui_tests
+  TsanSetup.cpp
+  LiveRunnerTsanMain.cpp
+  LiveRunnerBurstTest.cpp
+  ../ui/LiveRunnerTest.cpp
+  ${PROJECT_SOURCE_DIR}/ui/src/LiveRunner.cpp
+  ${PROJECT_SOURCE_DIR}/ui/src/QtProgress.cpp
+  ${PROJECT_SOURCE_DIR}/ui/include/dor/ui/LiveRunner.hpp
+  ${PROJECT_SOURCE_DIR}/ui/include/dor/ui/QtProgress.hpp
+)
+set_target_properties(dor_tsan_gui_tests PROPERTIES AUTOMOC ON)
+target_include_directories(dor_tsan_gui_tests PRIVATE ${PROJECT_SOURCE_DIR}/ui/include)
+target_compile_definitions(dor_tsan_gui_tests PRIVATE DOR_HAVE_SIM)
+target_link_libraries(dor_tsan_gui_tests PRIVATE dor_core dor_sim Qt5::Core Qt5::Test GTest::gtest)
+add_dependencies(dor_tsan_gui_tests dor_tbb_tsan)
+gtest_discover_tests(dor_tsan_gui_tests DISCOVERY_TIMEOUT 120
+  PROPERTIES LABELS tsan ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 1200)

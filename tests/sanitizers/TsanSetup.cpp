@@ -22,6 +22,9 @@ extern "C" const char* __tsan_default_suppressions() {
       "race:/oneapi/tbb/detail/_task.h\n"
       // TBB's parallel sort: std::sort on the parts it hands from thread to thread.
       "race:tbb::detail::d1::quick_sort_\n"
+      // A queued signal's arguments (the runner's stage names): Qt frees them on the receiving
+      // thread once their shared count, kept in Qt's code, drops to zero.
+      "race:QMetaType::destroy\n"
       // PCL's io pulls in OpenNI2, whose library constructor unlocks a mutex it never locked.
       "mutex:libOpenNI2.so\n";
 }

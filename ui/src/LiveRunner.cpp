@@ -1,6 +1,7 @@
 #include "dor/ui/LiveRunner.hpp"
 
-#include <QThread>
+#include <pthread.h>
+
 #include <QTimer>
 #include <chrono>
 
@@ -10,29 +11,60 @@
 namespace dor::ui {
 
 LiveRunner::LiveRunner(QObject* parent)
-    : QObject(parent),
-      thread_(new QThread(this)),
-      worker_(new QObject),
-      debounce_(new QTimer(this)),
-      progress_(new QtProgressObserver(this)) {
+    : QObject(parent), debounce_(new QTimer(this)), progress_(new QtProgressObserver(this)) {
   qRegisterMetaType<dor::ui::RunOutput>("dor::ui::RunOutput");
-  thread_->setObjectName("dor pipeline");
-  worker_->moveToThread(thread_);
-  connect(thread_, &QThread::finished, worker_, &QObject::deleteLater);
-  thread_->start();
   debounce_->setSingleShot(true);
   debounce_->setInterval(120);
   connect(debounce_, &QTimer::timeout, this, [this] { dispatch(); });
   connect(progress_, &QtProgressObserver::stageChanged, this, &LiveRunner::stageChanged);
+  connect(this, &LiveRunner::runEnded, this, &LiveRunner::collect, Qt::QueuedConnection);
+  worker_ = std::thread([this] { work(); });
 }
 
 LiveRunner::~LiveRunner() {
   progress_->requestCancel();
-  // The pipeline is destroyed on the worker thread that owns it, then the thread stops.
-  QMetaObject::invokeMethod(
-      worker_, [this] { pipeline_.reset(); }, Qt::BlockingQueuedConnection);
-  thread_->quit();
-  thread_->wait();
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_one();
+  worker_.join();
+}
+
+void LiveRunner::work() {
+  pthread_setname_np(pthread_self(), "dor pipeline");
+  // Created, used and destroyed on this thread only.
+  std::unique_ptr<dor::IncrementalPipeline> pipeline;
+  for (;;) {
+    Job job;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return stopping_ || job_; });
+      if (stopping_) return;
+      job = std::move(*job_);
+      job_.reset();
+    }
+    Ended ended{job.output, {}, false};
+    try {
+      if (job.pair) pipeline = std::make_unique<dor::IncrementalPipeline>(job.pair);
+      if (!pipeline) throw std::runtime_error("no frame pair loaded");
+      const auto start = std::chrono::steady_clock::now();
+      auto result = std::make_shared<dor::PipelineResult>(pipeline->run(job.output->params, progress_));
+      job.output->wallMs =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      job.output->recomputed = pipeline->lastRecomputed();
+      job.output->result = std::move(result);
+    } catch (const dor::Cancelled&) {
+      ended.cancelled = true;
+    } catch (const std::exception& e) {
+      ended.error = QString::fromStdString(e.what());
+    }
+    {
+      std::lock_guard lock(mutex_);
+      ended_ = std::move(ended);
+    }
+    emit runEnded(QPrivateSignal{});
+  }
 }
 
 void LiveRunner::setDebounceMs(int ms) {
@@ -78,41 +110,31 @@ void LiveRunner::dispatch() {
   auto output = std::make_shared<RunOutput>();
   output->params = params_;
   output->serial = serial_;
-  auto pair = std::move(newPair_);
+  {
+    std::lock_guard lock(mutex_);
+    job_ = Job{std::move(output), std::move(newPair_)};
+  }
   newPair_.reset();
-  QMetaObject::invokeMethod(
-      worker_,
-      [this, output, pair] {
-        QString error;
-        bool cancelled = false;
-        try {
-          if (pair) pipeline_ = std::make_unique<dor::IncrementalPipeline>(pair);
-          if (!pipeline_) throw std::runtime_error("no frame pair loaded");
-          const auto start = std::chrono::steady_clock::now();
-          auto result = std::make_shared<dor::PipelineResult>(pipeline_->run(output->params, progress_));
-          output->wallMs =
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-          output->recomputed = pipeline_->lastRecomputed();
-          output->result = std::move(result);
-        } catch (const dor::Cancelled&) {
-          cancelled = true;
-        } catch (const std::exception& e) {
-          error = QString::fromStdString(e.what());
-        }
-        QMetaObject::invokeMethod(
-            this, [this, output, error, cancelled] { done(output, error, cancelled); }, Qt::QueuedConnection);
-      },
-      Qt::QueuedConnection);
+  wake_.notify_one();
 }
 
-void LiveRunner::done(const std::shared_ptr<RunOutput>& output, const QString& error, bool cancelled) {
+void LiveRunner::collect() {
+  std::optional<Ended> ended;
+  {
+    std::lock_guard lock(mutex_);
+    ended.swap(ended_);
+  }
+  if (ended) done(*ended);
+}
+
+void LiveRunner::done(const Ended& ended) {
   running_ = false;
-  const bool stale = output->serial != serial_;
-  if (!cancelled && !stale) {
-    if (!error.isEmpty())
-      emit failed(error);
+  const bool stale = ended.output->serial != serial_;
+  if (!ended.cancelled && !stale) {
+    if (!ended.error.isEmpty())
+      emit failed(ended.error);
     else
-      emit finished(*output);
+      emit finished(*ended.output);
   }
   if (pending_ && !debounce_->isActive()) dispatch();
   setBusy(running_ || pending_);

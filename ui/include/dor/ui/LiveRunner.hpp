@@ -2,20 +2,22 @@
 
 #include <QObject>
 #include <QString>
+#include <condition_variable>
 #include <cstdint>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dor/core/Params.hpp"
 
-class QThread;
 class QTimer;
 
 namespace dor {
 struct FramePair;
 struct PipelineResult;
-class IncrementalPipeline;
 }  // namespace dor
 
 namespace dor::ui {
@@ -34,6 +36,8 @@ struct RunOutput {
 // not thread-safe), so a parameter change recomputes only the stages downstream of it.
 // Requests are debounced; a request made while a run is going cancels it (between stages) and
 // a result for parameters that have changed since is dropped, so only the newest one shows.
+// Jobs and their results cross between the threads through one mutex, not through Qt's event
+// queue, so that ThreadSanitizer sees every hand-off (Qt's own locks are invisible to it).
 class LiveRunner : public QObject {
   Q_OBJECT
  public:
@@ -55,21 +59,39 @@ class LiveRunner : public QObject {
   void stageChanged(const QString& stage);
   void finished(const dor::ui::RunOutput& output);
   void failed(const QString& message);
+  // Emitted by the worker when a run has ended; queued to this object's thread.
+  void runEnded(QPrivateSignal);
 
  private:
+  struct Job {
+    std::shared_ptr<RunOutput> output;
+    std::shared_ptr<const dor::FramePair> pair;  // a new pair, or null for the current one
+  };
+  struct Ended {
+    std::shared_ptr<RunOutput> output;
+    QString error;
+    bool cancelled = false;
+  };
+
+  void work();  // the worker thread
   void dispatch();
-  void done(const std::shared_ptr<RunOutput>& output, const QString& error, bool cancelled);
+  void collect();
+  void done(const Ended& ended);
   void setBusy(bool busy);
 
-  QThread* thread_;
-  QObject* worker_;  // lives in thread_; runs the jobs
   QTimer* debounce_;
   QtProgressObserver* progress_;
-  std::unique_ptr<dor::IncrementalPipeline> pipeline_;  // touched on the worker thread only
-  std::shared_ptr<const dor::FramePair> newPair_;       // handed to the worker on the next run
+  std::shared_ptr<const dor::FramePair> newPair_;  // handed to the worker on the next run
   dor::PipelineParams params_;
   std::uint64_t serial_ = 0;  // bumped by every request; a result with an older one is stale
   bool running_ = false, pending_ = false, busy_ = false;
+
+  std::mutex mutex_;  // guards job_, ended_ and stopping_
+  std::condition_variable wake_;
+  std::optional<Job> job_;
+  std::optional<Ended> ended_;
+  bool stopping_ = false;
+  std::thread worker_;
 };
 
 }  // namespace dor::ui
