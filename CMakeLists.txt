@@ -34,9 +34,16 @@ if(DOR_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES Clang)
     message(FATAL_ERROR "DOR_BUILD_FUZZERS needs clang (CXX=clang++-14)")
   endif()
-  # Coverage feedback from all of our code, not only from the fuzz targets.
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # Coverage feedback from the code that reads inputs (core/ and core/bag/ set it on those files),
+  # so that the same sanitizer build also runs every test at ASan's speed.
+  set(DOR_FUZZ_COVERAGE -fsanitize=fuzzer-no-link)
 endif()
+function(dor_fuzz_coverage)
+  if(DOR_BUILD_FUZZERS)
+    set_source_files_properties(${ARGN} PROPERTIES
+      COMPILE_OPTIONS "${DOR_FUZZ_COVERAGE}" SKIP_PRECOMPILE_HEADERS ON)
+  endif()
+endfunction()
 
 # Our own targets get warnings; third-party headers are included as SYSTEM.
 set(DOR_WARNINGS -Wall -Wextra)

@@ -2,8 +2,9 @@
 # DOR set-up: installs what is missing (Debian 12, as root), configures, builds, then
 #   scripts/dor.sh run   opens dor-gui on the built-in demo scene (without a display: renders
 #                        its views headless and prints where the images are)
-#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); with CHECKS=1 also the
-#                        sanitizer builds and the fuzzers (see checks() below)
+#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); on CI (CI=true) or with CHECKS=1
+#                        also the sanitizer builds and the fuzzers (checks() below; CHECKS=0:
+#                        without them)
 #   scripts/dor.sh build only builds
 # BUILD_DIR (default: build) and JOBS (default: nproc) can be set in the environment.
 set -euo pipefail
@@ -85,47 +86,41 @@ configure_with_clang() {
   CC=clang-14 CXX=clang++-14 cmake -S "$root" "${sanitizer_build_options[@]}" "$@" >/dev/null
 }
 
-# The checks that CHECKS=1 adds to the tests, each in its own folder next to $build. Not yet on
-# every CI run: their sum, measured phase by phase, is about the whole CI budget (README, Testing),
-# and no clean-clone run of them has been timed.
-# - AddressSanitizer + UndefinedBehaviorSanitizer: the core, the CLI, the GUI and their tests,
-#   every test run (the GUI's under Xvfb); LeakSanitizer's suppressions, for third-party leaks
-#   only, are in tests/sanitizers/lsan.supp. All of them, as the phases add up to about the
-#   60-minute budget on an idle 2-core runner (README, Testing: each phase's time);
-# - the libFuzzer targets (ASan + UBSan, coverage on the core), each for FUZZ_TIME s (60), two at
-#   a time on two cores (scripts/fuzz.sh);
-# - ThreadSanitizer: the tests of the core's parallel stages (tests/sanitizers), only that target
-#   built; not yet the GUI's background runner (see tests/sanitizers/CMakeLists.txt).
+# The checks that follow the tests on CI (CI=true) or with CHECKS=1, in folders next to $build:
+# - AddressSanitizer + UndefinedBehaviorSanitizer: the core, the CLI, the GUI, their tests and the
+#   libFuzzer targets, in one build; every test runs under it (the GUI's under Xvfb) but the four
+#   whole `dor clean` drives below, which re-run what shorter tests already run under it.
+#   LeakSanitizer's suppressions, for third-party leaks only, are in tests/sanitizers/lsan.supp;
+# - the libFuzzer targets of that build, each for FUZZ_TIME s (60), two at a time on two cores
+#   (scripts/fuzz.sh);
+# - ThreadSanitizer: the tests of the core's parallel stages and of the GUI's background runner
+#   (tests/sanitizers), only those targets built.
+# README, Testing, has each phase's time on a clean clone.
+asan_left_out='^(Clean\.FourShardsAndAMergeGiveTheSameBytesAsOneRun|slurm_clean|Clean\.CleansEveryScanAndPrintsProgressAndThroughput|Clean\.AKilledRunResumesToTheSameBytes)$'
+asan_env() {
+  export ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1
+  export LSAN_OPTIONS=suppressions=$root/tests/sanitizers/lsan.supp:print_suppressions=0
+  export UBSAN_OPTIONS=print_stacktrace=1
+}
 checks() {
-  local asan=$build-asan tsan=$build-tsan fuzz=$build-fuzz
-  local supp=$root/tests/sanitizers
-  phase "ASan+UBSan: build (core, CLI, GUI, tests) in $asan"
-  configure_with_clang -B "$asan" -DDOR_SANITIZE=address,undefined
+  local asan=$build-asan tsan=$build-tsan
+  phase "ASan+UBSan: build (core, CLI, GUI, tests, fuzzers) in $asan"
+  configure_with_clang -B "$asan" -DDOR_SANITIZE=address,undefined -DDOR_BUILD_FUZZERS=ON
   cmake --build "$asan" -j "$jobs"
-  phase "ASan+UBSan: every test"
-  (
-    cd "$asan"
-    export ASAN_OPTIONS=detect_leaks=1:check_initialization_order=1
-    export LSAN_OPTIONS=suppressions=$supp/lsan.supp:print_suppressions=0
-    export UBSAN_OPTIONS=print_stacktrace=1
-    ctest --output-on-failure -j "$jobs" -LE gui
-    # Mesa's GL driver, loaded for good, so that LeakSanitizer finds what it keeps (see lsan.supp).
-    local gl_driver
-    gl_driver=$(find /usr/lib/*/dri -name swrast_dri.so 2>/dev/null | head -1)
-    LD_PRELOAD=$gl_driver with_display ctest --output-on-failure -j "$jobs" -L gui
-  )
-  phase "fuzzers: build in $fuzz"
-  if [ ! -f "$fuzz/CMakeCache.txt" ]; then
-    configure_with_clang -B "$fuzz" -DDOR_SANITIZE=address,undefined -DDOR_BUILD_FUZZERS=ON \
-      -DDOR_BUILD_GUI=OFF -DDOR_BUILD_TESTS=OFF
-  fi
-  cmake --build "$fuzz" -j "$jobs" --target dor_fuzzers
+  phase "ASan+UBSan: the tests without a GUI"
+  (asan_env && cd "$asan" && ctest --output-on-failure -j "$jobs" -LE gui -E "$asan_left_out")
+  phase "ASan+UBSan: the GUI tests"
+  # Mesa's GL driver, loaded for good, so that LeakSanitizer finds what it keeps (see lsan.supp).
+  local gl_driver
+  gl_driver=$(find /usr/lib/*/dri -name swrast_dri.so 2>/dev/null | head -1)
+  (asan_env && cd "$asan" &&
+    LD_PRELOAD=$gl_driver with_display ctest --output-on-failure -j "$jobs" -L gui -E "$asan_left_out")
   phase "fuzzers: each for ${FUZZ_TIME:-60} s, $jobs at a time"
-  FUZZ_BUILD_DIR=$fuzz "$root/scripts/fuzz.sh" "${FUZZ_TIME:-60}"
+  FUZZ_BUILD_DIR=$asan "$root/scripts/fuzz.sh" "${FUZZ_TIME:-60}"
   phase "ThreadSanitizer: build of its tests in $tsan"
   configure_with_clang -B "$tsan" -DDOR_SANITIZE=thread -DDOR_BUILD_GUI=OFF
-  cmake --build "$tsan" -j "$jobs" --target dor_tsan_tests
-  phase "ThreadSanitizer: the tests of the parallel stages"
+  cmake --build "$tsan" -j "$jobs" --target dor_tsan_tests dor_tsan_gui_tests
+  phase "ThreadSanitizer: the tests of the parallel stages and the GUI's runner"
   (cd "$tsan" && ctest --output-on-failure -j "$jobs" -L tsan)
   end_phase
 }
@@ -160,7 +155,7 @@ case "$mode" in
     phase "every test"
     (cd "$build" && with_display ctest --output-on-failure -j "$jobs")
     end_phase
-    if [ "${CHECKS:-}" = 1 ]; then checks; fi
+    if [ "${CHECKS:-}" = 1 ] || { [ "${CI:-}" = true ] && [ "${CHECKS:-}" != 0 ]; }; then checks; fi
     ;;
   *)
     echo "usage: scripts/dor.sh [build|run|test]" >&2

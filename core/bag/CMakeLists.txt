@@ -45,6 +45,7 @@ add_library(dor_bag STATIC
   src/PointCloud2.cpp
   src/PoseBuffer.cpp
 )
+dor_fuzz_coverage(src/BagSequence.cpp src/PointCloud2.cpp src/PoseBuffer.cpp)
 target_include_directories(dor_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(dor_bag PRIVATE ${DOR_WARNINGS})
 target_link_libraries(dor_bag PUBLIC dor_core PRIVATE dor_ros)

@@ -2,7 +2,7 @@
 # binary runs target NAME. dor_fuzz_seeds writes their seed corpora from a generated scene.
 # scripts/fuzz.sh builds and runs them; each runs its seeds and the reproducers of bugs found
 # earlier (regressions/) as a test too.
-set(DOR_FUZZ_TARGETS kitti_bin pcd ply labels poses calib transform params imu hand_decisions clean_config
+set(DOR_FUZZ_TARGETS kitti_bin pcd ply labels poses calib transform params imu hand_decisions rig clean_config
   kitti_sequence)
 set(fuzz_libraries dor_core)
 if(TARGET dor_bag)
@@ -10,7 +10,7 @@ if(TARGET dor_bag)
   list(APPEND fuzz_libraries dor_bag)
 endif()
 add_library(dor_fuzz_harness OBJECT Fuzz.cpp)
-target_compile_options(dor_fuzz_harness PRIVATE ${DOR_WARNINGS})
+target_compile_options(dor_fuzz_harness PRIVATE ${DOR_WARNINGS} ${DOR_FUZZ_COVERAGE})
 target_link_libraries(dor_fuzz_harness PRIVATE ${fuzz_libraries})
 if(TARGET dor_bag)
   target_compile_definitions(dor_fuzz_harness PRIVATE DOR_HAVE_BAG)

@@ -24,6 +24,7 @@
 #include "dor/core/Kitti.hpp"
 #include "dor/core/Params.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/core/SensorRig.hpp"
 #include "dor/core/SequenceCleaner.hpp"
 #include "dor/core/Transforms.hpp"
 #ifdef DOR_HAVE_BAG
@@ -122,6 +123,7 @@ const std::map<std::string, Target>& targets() {
           }
         }}},
       {"hand_decisions", {"overrides.json", [](const std::string& p) { dor::loadHandDecisionsFile(p); }}},
+      {"rig", {"rig.json", [](const std::string& p) { dor::readSensorRig(p); }}},
       // dor clean --merge and a resumed run read what the first run stored.
       {"clean_config",
        {"out/clean.json",

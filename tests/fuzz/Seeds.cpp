@@ -140,6 +140,12 @@ int main(int argc, char** argv) {
   std::vector<dor::HandDecision> decisions = {{0, {1, 2, 3, 5, 8}, true}, {1, {13, 21}, false}};
   dor::writeHandDecisionsFile((dir / "hand_decisions/overrides.json").string(), decisions, "a.bin", "b.bin");
 
+  // Rigs as the README's --rig example gives them: two sensors by ring range, and one.
+  writeText(dir / "rig/two_by_rings.json",
+            R"({"sensors": [{"name": "upper", "origin": [0, 0, 0], "rings": [0, 31]},)"
+            R"( {"name": "lower", "origin": [0.1, 0, -0.5], "rings": [32, 63]}]})");
+  writeText(dir / "rig/one.json", R"({"sensors": [{"name": "roof", "origin": [0, 0, 1.73]}]})");
+
   // clean.json as `dor clean` leaves it, from cleaning the first scan of the uncut drive.
   const fs::path drive = work / "drive", out = work / "out";
   dor::sim::writeKittiSequence(full, drive.string());
@@ -185,6 +191,7 @@ int main(int argc, char** argv) {
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
   dictionary("params", keys);
   dictionary("kitti_sequence", {dor::fuzz::kSeparator, "Tr:", "P0:", "nan", "inf", "1e308"});
+  dictionary("rig", {"sensors", "name", "origin", "rings"});
   dictionary("hand_decisions", {"format", "dor-hand-decisions", "version", "inputs", "decisions", "frame",
                                 "decision", "points", "dynamic", "static"});
   dictionary(
