@@ -6,6 +6,7 @@
 #include <pcl/io/ply_io.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -64,57 +65,67 @@ bool hasField(const pcl::PCLPointCloud2& cloud, const std::string& name) {
                      [&](const pcl::PCLPointField& f) { return f.name == name; });
 }
 
+// Calls visit(i, value) for each point i with its value of `field`, of any of PCL's numeric types.
+template <typename Visit>
+void forEachValue(const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& field, const std::string& path,
+                  Visit&& visit) {
+  const auto each = [&](auto typed) {
+    std::size_t i = 0;
+    for (std::uint32_t row = 0; row < blob.height; ++row)
+      for (std::uint32_t col = 0; col < blob.width; ++col, ++i) {
+        std::memcpy(
+            &typed,
+            &blob.data[std::size_t{row} * blob.row_step + std::size_t{col} * blob.point_step + field.offset],
+            sizeof typed);
+        visit(i, static_cast<double>(typed));
+      }
+  };
+  switch (field.datatype) {
+    case pcl::PCLPointField::BOOL:
+    case pcl::PCLPointField::UINT8:
+      return each(std::uint8_t{});
+    case pcl::PCLPointField::INT8:
+      return each(std::int8_t{});
+    case pcl::PCLPointField::INT16:
+      return each(std::int16_t{});
+    case pcl::PCLPointField::UINT16:
+      return each(std::uint16_t{});
+    case pcl::PCLPointField::INT32:
+      return each(std::int32_t{});
+    case pcl::PCLPointField::UINT32:
+      return each(std::uint32_t{});
+    case pcl::PCLPointField::INT64:
+      return each(std::int64_t{});
+    case pcl::PCLPointField::UINT64:
+      return each(std::uint64_t{});
+    case pcl::PCLPointField::FLOAT32:
+      return each(float{});
+    case pcl::PCLPointField::FLOAT64:
+      return each(double{});
+    default:
+      fail(path, "field '" + field.name + "' has an unsupported type");
+  }
+}
+
+const pcl::PCLPointField* findField(const pcl::PCLPointCloud2& blob, const std::string& name) {
+  const auto field = std::find_if(blob.fields.begin(), blob.fields.end(),
+                                  [&](const pcl::PCLPointField& f) { return f.name == name; });
+  return field == blob.fields.end() ? nullptr : &*field;
+}
+
 // Per point, the whole-number field `name` (a laser ring or a rig's sensor index); empty when the
 // cloud has no such field. A value that is not a whole number within 0..65535 is an error.
 std::vector<std::uint16_t> channelField(const pcl::PCLPointCloud2& blob, const std::string& name,
                                         const std::string& path) {
-  const auto field = std::find_if(blob.fields.begin(), blob.fields.end(),
-                                  [&](const pcl::PCLPointField& f) { return f.name == name; });
-  if (field == blob.fields.end()) return {};
-  std::vector<std::uint16_t> values;
-  values.reserve(std::size_t{blob.width} * blob.height);
-  for (std::uint32_t row = 0; row < blob.height; ++row)
-    for (std::uint32_t col = 0; col < blob.width; ++col) {
-      const std::uint8_t* at =
-          &blob.data[std::size_t{row} * blob.row_step + std::size_t{col} * blob.point_step + field->offset];
-      double v = 0;
-      const auto read = [&](auto typed) {
-        std::memcpy(&typed, at, sizeof typed);
-        v = static_cast<double>(typed);
-      };
-      switch (field->datatype) {
-        case pcl::PCLPointField::INT8:
-          read(std::int8_t{});
-          break;
-        case pcl::PCLPointField::UINT8:
-          read(std::uint8_t{});
-          break;
-        case pcl::PCLPointField::INT16:
-          read(std::int16_t{});
-          break;
-        case pcl::PCLPointField::UINT16:
-          read(std::uint16_t{});
-          break;
-        case pcl::PCLPointField::INT32:
-          read(std::int32_t{});
-          break;
-        case pcl::PCLPointField::UINT32:
-          read(std::uint32_t{});
-          break;
-        case pcl::PCLPointField::FLOAT32:
-          read(float{});
-          break;
-        case pcl::PCLPointField::FLOAT64:
-          read(double{});
-          break;
-        default:
-          fail(path, "field '" + name + "' has an unsupported type");
-      }
-      if (!(v >= 0 && v <= 65535 && v == std::floor(v)))
-        fail(path, "point " + std::to_string(values.size()) + " has " + name + " " + std::to_string(v) +
-                       ", not a whole number within 0..65535");
-      values.push_back(static_cast<std::uint16_t>(v));
-    }
+  const pcl::PCLPointField* field = findField(blob, name);
+  if (!field) return {};
+  std::vector<std::uint16_t> values(std::size_t{blob.width} * blob.height);
+  forEachValue(blob, *field, path, [&](std::size_t i, double v) {
+    if (!(v >= 0 && v <= 65535 && v == std::floor(v)))
+      fail(path, "point " + std::to_string(i) + " has " + name + " " + std::to_string(v) +
+                     ", not a whole number within 0..65535");
+    values[i] = static_cast<std::uint16_t>(v);
+  });
   return values;
 }
 
@@ -141,22 +152,24 @@ Frame frameFromBlob(pcl::PCLPointCloud2& blob, const std::string& path) {
     for (auto& f : blob.fields)
       if (f.name == alias) f.name = "intensity";
   }
+  // Field by field, whatever their types (doubles from mapping tools, integer intensities), which
+  // PCL's own conversion leaves at zero unless they are floats.
   frame.has_intensity = hasField(blob, "intensity");
-  if (!frame.has_intensity) {
-    // Add a zero intensity field so that fromPCLPointCloud2 does not warn.
-    pcl::PointCloud<pcl::PointXYZ> xyz;
-    pcl::fromPCLPointCloud2(blob, xyz);
-    frame.cloud->resize(xyz.size());
-    for (std::size_t i = 0; i < xyz.size(); ++i) {
-      auto& p = (*frame.cloud)[i];
-      p.x = xyz[i].x, p.y = xyz[i].y, p.z = xyz[i].z, p.intensity = 0.f;
-    }
-    frame.cloud->width = xyz.width;
-    frame.cloud->height = xyz.height;
-    frame.cloud->is_dense = xyz.is_dense;
-  } else {
-    pcl::fromPCLPointCloud2(blob, *frame.cloud);
-  }
+  Cloud& cloud = *frame.cloud;
+  cloud.resize(points);
+  cloud.width = blob.width;
+  cloud.height = blob.height;
+  const auto into = [&](const char* name, float Point::*member) {
+    forEachValue(blob, *findField(blob, name), path,
+                 [&](std::size_t i, double v) { cloud[i].*member = static_cast<float>(v); });
+  };
+  into("x", &Point::x);
+  into("y", &Point::y);
+  into("z", &Point::z);
+  if (frame.has_intensity) into("intensity", &Point::intensity);
+  cloud.is_dense = std::all_of(cloud.begin(), cloud.end(), [](const Point& p) {
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+  });
   frame.ring = channelField(blob, "ring", path);
   frame.sensor_field = channelField(blob, "sensor", path);
   return frame;
@@ -165,6 +178,7 @@ Frame frameFromBlob(pcl::PCLPointCloud2& blob, const std::string& path) {
 struct PcdHeader {
   std::vector<std::string> fields;
   std::vector<int> sizes, counts;
+  std::vector<std::string> types;
   std::uint64_t points = 0;
   std::string data;
   std::vector<double> viewpoint;  // tx ty tz qw qx qy qz
@@ -178,36 +192,47 @@ PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size, std::size
   std::uint64_t width = 0, height = 1;
   bool sawWidth = false, sawPoints = false;
   std::string line;
+  std::set<std::string> seenKeys;
   for (int lineNo = 0; lineNo < 64; ++lineNo) {
     if (!std::getline(in, line)) fail(path, "truncated PCD header");
     if (line.size() > 4096 || std::any_of(line.begin(), line.end(), [](unsigned char c) {
           return c == 0 || (c < 32 && c != '\t' && c != '\r');
         }))
       fail(path, "not a PCD file (binary bytes in the header)");
+    if (line.empty()) continue;
     auto words = splitWords(line);
-    if (words.empty() || words[0][0] == '#') continue;
+    // PCL stops reading the header at a line of blanks (found by fuzz_pcd: a crash).
+    if (words.empty()) fail(path, "a line of blanks in the PCD header, where PCL stops reading it");
+    if (words[0][0] == '#') continue;
     const std::string& key = words[0];
     auto numbers = [&](auto& out) {
       for (std::size_t i = 1; i < words.size(); ++i) {
+        // Whole numbers only: PCL reads "8VERSION" as no number at all (found by fuzz_pcd).
+        std::size_t used = 0;
         try {
-          out.push_back(std::stoi(words[i]));
+          out.push_back(std::stoi(words[i], &used));
         } catch (...) {
-          fail(path, "bad " + key + " line in PCD header");
         }
+        if (used == 0 || used != words[i].size()) fail(path, "bad " + key + " line in PCD header");
       }
     };
     auto count = [&]() -> std::uint64_t {
       if (words.size() != 2) fail(path, "bad " + key + " line in PCD header");
       try {
-        const long long v = std::stoll(words[1]);
-        if (v < 0) throw std::out_of_range("negative");
+        std::size_t used = 0;
+        const long long v = std::stoll(words[1], &used);
+        if (v < 0 || used != words[1].size()) throw std::out_of_range("negative or not a number");
         return static_cast<std::uint64_t>(v);
       } catch (...) {
         fail(path, "bad " + key + " value in PCD header");
       }
     };
-    if (key == "VERSION" || key == "TYPE") continue;
-    if (key == "FIELDS")
+    // PCL reads a repeated line differently from us (found by fuzz_pcd: a crash).
+    if (!seenKeys.insert(key).second) fail(path, "PCD header has two " + key + " lines");
+    if (key == "VERSION") continue;
+    if (key == "TYPE")
+      h.types.assign(words.begin() + 1, words.end());
+    else if (key == "FIELDS")
       h.fields.assign(words.begin() + 1, words.end());
     else if (key == "SIZE")
       numbers(h.sizes);
@@ -262,16 +287,36 @@ PcdHeader parsePcdHeader(const std::string& path, std::uintmax_t size, std::size
       fail(path, "bad SIZE or COUNT in PCD header");
     pointSize += static_cast<std::uint64_t>(h.sizes[i]) * h.counts[i];
   }
+  // A type and size PCL has no field type for leaves it reading fields of unknown size (found by
+  // fuzz_pcd: a crash). Without TYPE, PCL takes every field for a 4-byte float.
+  if (!h.types.empty() && h.types.size() != h.fields.size())
+    fail(path, "PCD header FIELDS and TYPE disagree");
+  for (std::size_t i = 0; i < h.fields.size(); ++i) {
+    // PCL goes by the first letter, in either case.
+    const char type = static_cast<char>(std::toupper(h.types.empty() ? 'F' : h.types[i][0]));
+    const int bytes = h.sizes[i];
+    const bool known = type == 'F'   ? bytes == 4 || bytes == 8
+                       : type == 'B' ? bytes == 1
+                                     : (type == 'I' || type == 'U') &&
+                                           (bytes == 1 || bytes == 2 || bytes == 4 || bytes == 8);
+    if (!known || (h.types.empty() && bytes != 4))
+      fail(path, "PCD field '" + h.fields[i] + "' has TYPE " + std::string(1, type) + " of SIZE " +
+                     std::to_string(bytes) + ", which PCL cannot read");
+  }
   const std::uint64_t remaining = size - h.dataOffset;
-  // PCL's reader takes data that begins with a header keyword (FIELDS, COLUMNS, ...) for one
-  // more header line, and then reads out of bounds or asks for terabytes (found by fuzz_pcd,
-  // tests/fuzz/regressions/pcd).
-  std::string start(9, '\0');
-  in.read(start.data(), static_cast<std::streamsize>(start.size()));
-  for (const char* key : {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT",
-                          "POINTS", "DATA", "VERSION"})
-    if (start.rfind(key, 0) == 0)
-      fail(path, std::string("PCD data begins with ") + key + ", which PCL would read as a header line");
+  // PCL's reader goes on reading header lines after DATA: it skips empty and comment lines and
+  // takes any line that begins with a keyword (FIELDS, COLUMNS, ...) for one, and then reads out
+  // of bounds or asks for terabytes (found by fuzz_pcd, tests/fuzz/regressions/pcd).
+  for (std::string row; std::getline(in, row);) {
+    if (row.empty()) continue;
+    const auto words = splitWords(row);
+    if (!words.empty() && words[0][0] == '#') continue;
+    for (const char* key : {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT",
+                            "POINTS", "DATA", "VERSION"})
+      if (!words.empty() && words[0].rfind(key, 0) == 0)
+        fail(path, std::string("PCD data begins with ") + key + ", which PCL would read as a header line");
+    break;
+  }
   in.clear();
   in.seekg(static_cast<std::streamoff>(h.dataOffset));
   if (h.data == "binary") {

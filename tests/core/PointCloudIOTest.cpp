@@ -139,6 +139,44 @@ TEST(PointCloudIO, MalformedPcdFilesAreRejectedNotCrashed) {
   EXPECT_NE(errorOf(dir.file("fewlines.pcd")).find("claims 3 points"), std::string::npos);
 }
 
+// Headers that PCL reads differently from what they say (each found by fuzz_pcd as a crash in
+// PCL's reader, tests/fuzz/regressions/pcd) are refused, naming what is wrong.
+TEST(PointCloudIO, HeadersPclWouldMisreadAreRefused) {
+  TempDir dir;
+  const auto refusal = [&](const std::string& name, const std::string& text) {
+    writeBytes(dir.file(name), text);
+    const std::string error = errorOf(dir.file(name));
+    EXPECT_NE(error.find(name), std::string::npos) << error;
+    return error;
+  };
+  const std::string fields = "VERSION 0.7\nFIELDS x y z\n";
+  const std::string rest = "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  EXPECT_NE(refusal("two_fields.pcd", fields + "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n" + rest)
+                .find("two FIELDS lines"),
+            std::string::npos);
+  EXPECT_NE(refusal("run_on.pcd", fields + "SIZE 4 4 4WIDTH\nTYPE F F F\n" + rest).find("bad SIZE line"),
+            std::string::npos);
+  EXPECT_NE(
+      refusal("blank_line.pcd", fields + " \t\r\nSIZE 4 4 4\nTYPE F F F\n" + rest).find("a line of blanks"),
+      std::string::npos);
+  EXPECT_NE(refusal("float16.pcd", fields + "SIZE 2 4 4\nTYPE F F F\n" + rest).find("TYPE F of SIZE 2"),
+            std::string::npos);
+  EXPECT_NE(refusal("untyped.pcd", fields + "SIZE 8 8 8\n" + rest).find("TYPE F of SIZE 8"),
+            std::string::npos);
+  EXPECT_NE(
+      refusal("header_in_data.pcd", fields + "SIZE 4 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA "
+                                             "ascii\n\n# a comment\nSIZE 4 4 2\n1 2 3\n")
+          .find("data begins with SIZE"),
+      std::string::npos);
+  // What PCL does read stays readable: doubles, 8-byte and 1-byte integers.
+  writeBytes(dir.file("typed.pcd"),
+             fields.substr(0, 12) + "FIELDS x y z t r\nSIZE 8 8 8 8 1\nTYPE F F F U u\nCOUNT 1 1 1 1 1\n" +
+                 "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3 4 5\n");
+  const auto typed = dor::readFrame(dir.file("typed.pcd"));
+  ASSERT_EQ(typed.cloud->size(), 1u);
+  EXPECT_FLOAT_EQ(typed.cloud->front().z, 3.f);
+}
+
 TEST(PointCloudIO, ReadsPlyAsciiAndBinary) {
   TempDir dir;
   const auto cloud = sampleCloud();
