@@ -2,8 +2,9 @@
 # DOR set-up: installs what is missing (Debian 12, as root), configures, builds, then
 #   scripts/dor.sh run   opens dor-gui on the built-in demo scene (without a display: renders
 #                        its views headless and prints where the images are)
-#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); with CHECKS=1 also the
-#                        sanitizer builds and the fuzzers (checks() below)
+#   scripts/dor.sh test  runs every test (GUI tests under Xvfb); on CI (CI=true) or with CHECKS=1
+#                        also the sanitizer builds and the fuzzers (checks() below; CHECKS=0:
+#                        without them)
 #   scripts/dor.sh build only builds
 # BUILD_DIR (default: build) and JOBS (default: nproc) can be set in the environment.
 set -euo pipefail
@@ -85,9 +86,7 @@ configure_with_clang() {
   CC=clang-14 CXX=clang++-14 cmake -S "$root" "${sanitizer_build_options[@]}" "$@" >/dev/null
 }
 
-# The checks that follow the tests with CHECKS=1, in folders next to $build. Not on CI yet: fuzz_bag
-# finds a heap overflow in rosbag's own header parsing within its 60 s (README, Testing), which
-# would fail CI at random until DOR checks a bag's records before rosbag reads them.
+# The checks that follow the tests on CI (CI=true) or with CHECKS=1, in folders next to $build:
 # - AddressSanitizer + UndefinedBehaviorSanitizer: the core, the CLI, the GUI, their tests and the
 #   libFuzzer targets, in one build; every test runs under it (the GUI's under Xvfb) but the four
 #   whole `dor clean` drives below, which re-run what shorter tests already run under it.
@@ -156,7 +155,7 @@ case "$mode" in
     phase "every test"
     (cd "$build" && with_display ctest --output-on-failure -j "$jobs")
     end_phase
-    if [ "${CHECKS:-}" = 1 ]; then checks; fi
+    if [ "${CHECKS:-}" = 1 ] || { [ "${CI:-}" = true ] && [ "${CHECKS:-}" != 0 ]; }; then checks; fi
     ;;
   *)
     echo "usage: scripts/dor.sh [build|run|test]" >&2

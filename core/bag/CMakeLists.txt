@@ -10,7 +10,7 @@ find_path(DOR_AMENT_INDEX_INCLUDE ament_index_cpp/get_package_prefix.hpp PATH_SU
 find_path(DOR_ROS_MSGS_INCLUDE sensor_msgs/PointCloud2.h)
 find_path(DOR_NAV_MSGS_INCLUDE nav_msgs/Odometry.h)
 find_path(DOR_TF2_MSGS_INCLUDE tf2_msgs/TFMessage.h)
-set(DOR_ROS_LIBRARY_NAMES rosbag_storage roscpp_serialization rostime cpp_common console_bridge)
+set(DOR_ROS_LIBRARY_NAMES rosbag_storage roscpp_serialization rostime cpp_common console_bridge roslz4 bz2)
 set(DOR_ROS_LIBRARIES)
 set(DOR_ROS_FOUND TRUE)
 foreach(name ${DOR_ROS_LIBRARY_NAMES})
@@ -42,10 +42,11 @@ target_link_libraries(dor_ros INTERFACE ${DOR_ROS_LIBRARIES})
 
 add_library(dor_bag STATIC
   src/BagSequence.cpp
+  src/BagStructure.cpp
   src/PointCloud2.cpp
   src/PoseBuffer.cpp
 )
-dor_fuzz_coverage(src/BagSequence.cpp src/PointCloud2.cpp src/PoseBuffer.cpp)
+dor_fuzz_coverage(src/BagSequence.cpp src/BagStructure.cpp src/PointCloud2.cpp src/PoseBuffer.cpp)
 target_include_directories(dor_bag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(dor_bag PRIVATE ${DOR_WARNINGS})
 target_link_libraries(dor_bag PUBLIC dor_core PRIVATE dor_ros)

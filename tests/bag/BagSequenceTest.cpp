@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <string_view>
 
 #include "../sim/SimTestUtil.hpp"
 #include "BagWriter.hpp"
@@ -24,13 +28,16 @@ const sim::GeneratedSequence& sequence() {
   return s;
 }
 
-const std::string& bagFile() {
+using rosbag::compression::CompressionType;
+
+const std::string& bagFile(CompressionType compression = rosbag::compression::Uncompressed) {
   static TempDir dir("bag");
-  static const std::string file = [] {
-    const std::string path = (dir.path() / "drive.bag").string();
-    test::writeBag(sequence(), path);
-    return path;
-  }();
+  static std::map<CompressionType, std::string> files;
+  auto& file = files[compression];
+  if (file.empty()) {
+    file = (dir.path() / ("drive" + std::to_string(int(compression)) + ".bag")).string();
+    test::writeBag(sequence(), file, compression);
+  }
   return file;
 }
 
@@ -66,26 +73,30 @@ TEST(BagSequence, ListsTopics) {
 }
 
 TEST(BagSequence, ReadsTheScansAsWritten) {
-  const auto scans = openBagSequence(bagFile(), "/points");
-  ASSERT_EQ(scans->size(), 4u);
-  EXPECT_EQ(scans->scanName(2), "000002");
-  EXPECT_EQ(scans->source(), bagFile());
-  for (std::size_t i = 0; i < 4; ++i) {
-    const Frame scan = scans->readScan(i);
-    const Cloud& expected = *sequence().frames[i].frame.cloud;
-    ASSERT_EQ(scan.size(), expected.size());
-    EXPECT_TRUE(scan.has_intensity);
-    for (std::size_t p = 0; p < scan.size(); p += 97) {
-      EXPECT_EQ((*scan.cloud)[p].x, expected[p].x);
-      EXPECT_EQ((*scan.cloud)[p].z, expected[p].z);
-      EXPECT_EQ((*scan.cloud)[p].intensity, expected[p].intensity);
+  for (const auto compression :
+       {rosbag::compression::Uncompressed, rosbag::compression::BZ2, rosbag::compression::LZ4}) {
+    SCOPED_TRACE(int(compression));
+    const auto scans = openBagSequence(bagFile(compression), "/points");
+    ASSERT_EQ(scans->size(), 4u);
+    EXPECT_EQ(scans->scanName(2), "000002");
+    EXPECT_EQ(scans->source(), bagFile(compression));
+    for (std::size_t i = 0; i < 4; ++i) {
+      const Frame scan = scans->readScan(i);
+      const Cloud& expected = *sequence().frames[i].frame.cloud;
+      ASSERT_EQ(scan.size(), expected.size());
+      EXPECT_TRUE(scan.has_intensity);
+      for (std::size_t p = 0; p < scan.size(); p += 97) {
+        EXPECT_EQ((*scan.cloud)[p].x, expected[p].x);
+        EXPECT_EQ((*scan.cloud)[p].z, expected[p].z);
+        EXPECT_EQ((*scan.cloud)[p].intensity, expected[p].intensity);
+      }
+      // The header stamp, not the record time 20 ms later.
+      EXPECT_NEAR(*scan.timestamp, test::kStartTime + sequence().frames[i].time, 1e-6);
+      EXPECT_NEAR(*scans->time(i), *scan.timestamp, 1e-9);
+      EXPECT_FALSE(scans->pose(i));  // no pose topic
     }
-    // The header stamp, not the record time 20 ms later.
-    EXPECT_NEAR(*scan.timestamp, test::kStartTime + sequence().frames[i].time, 1e-6);
-    EXPECT_NEAR(*scans->time(i), *scan.timestamp, 1e-9);
-    EXPECT_FALSE(scans->pose(i));  // no pose topic
+    EXPECT_NE(errorOf([&] { scans->readScan(4); }).find("no scan 4"), std::string::npos);
   }
-  EXPECT_NE(errorOf([&] { scans->readScan(4); }).find("no scan 4"), std::string::npos);
 }
 
 TEST(BagSequence, PosesFromOdometryOrTfGiveTheLidarsMotion) {
@@ -168,6 +179,85 @@ TEST(BagSequence, ARecordLongerThanTheFileIsRefusedBeforeItIsRead) {
   std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() - 3);
   const auto truncated = errorOf([&] { openBagSequence(cut, "/points"); });
   EXPECT_EQ(truncated.rfind(cut + ": not a readable ROS 1 bag (", 0), 0u) << truncated;
+}
+
+// The top-level records of a bag: where each starts, its op, where its data is.
+struct BagRecord {
+  std::size_t at, dataAt, dataSize;
+  int op;
+};
+
+std::vector<BagRecord> recordsOf(const std::string& bytes) {
+  const auto u32 = [&](std::size_t at) {
+    std::uint32_t v;
+    std::memcpy(&v, bytes.data() + at, 4);
+    return std::size_t{v};
+  };
+  std::vector<BagRecord> records;
+  for (std::size_t at = std::string_view("#ROSBAG V2.0\n").size(); at < bytes.size();) {
+    const std::size_t headerSize = u32(at);
+    const std::string header = bytes.substr(at + 4, headerSize);
+    const auto op = header.find("op=");
+    const std::size_t dataAt = at + 8 + headerSize;
+    records.push_back({at, dataAt, u32(dataAt - 4), op == std::string::npos ? -1 : header[op + 3]});
+    at = dataAt + records.back().dataSize;
+  }
+  return records;
+}
+
+std::string refusal(const TempDir& dir, const std::string& bytes) {
+  const std::string path = (dir.path() / "corrupt.bag").string();
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+  return errorOf([&] { listTopics(path); });
+}
+
+// rosbag parses record headers without bounds and reads a message wherever an index points
+// (fuzzing found a field whose length ran past its record header): the structure is checked first.
+TEST(BagSequence, ABrokenStructureIsRefusedBeforeRosbagReadsIt) {
+  TempDir dir("bag_structure");
+  const std::string bytes = sim::test::readBytes(bagFile());
+  const auto records = recordsOf(bytes);
+  const auto find = [&](int op) {
+    return *std::find_if(records.begin(), records.end(), [&](const BagRecord& r) { return r.op == op; });
+  };
+  const std::string prefix = (dir.path() / "corrupt.bag").string() + ": not a readable ROS 1 bag (";
+
+  std::string fieldPastHeader = bytes;
+  fieldPastHeader[records[0].at + 4] = '\x7f';  // the first field's length
+  EXPECT_EQ(refusal(dir, fieldPastHeader)
+                .rfind(prefix + "the header of the record at byte 13: a field claims 127 bytes"),
+            0u)
+      << refusal(dir, fieldPastHeader);
+
+  std::string oldFormat = bytes;
+  oldFormat.replace(0, 13, "#ROSRECORD V1.2\n");
+  EXPECT_EQ(refusal(dir, oldFormat),
+            prefix + "its first line is '#ROSRECORD V1.2', not '#ROSBAG V2.0', the only format DOR reads)");
+
+  // The first index entry's offset (after the time) pointing inside the first message.
+  const BagRecord index = find(4);
+  std::string indexMidMessage = bytes;
+  indexMidMessage[index.dataAt + 8] += 1;
+  EXPECT_NE(refusal(dir, indexMidMessage)
+                .find("the index at byte " + std::to_string(index.at) + " points at byte "),
+            std::string::npos)
+      << refusal(dir, indexMidMessage);
+
+  const BagRecord info = find(6);
+  std::string infoElsewhere = bytes;
+  const auto chunkPos = infoElsewhere.find("chunk_pos=", info.at) + 10;
+  infoElsewhere[chunkPos] += 1;
+  EXPECT_NE(refusal(dir, infoElsewhere)
+                .find("the chunk info at byte " + std::to_string(info.at) + " points at byte "),
+            std::string::npos)
+      << refusal(dir, infoElsewhere);
+
+  std::string compressed = sim::test::readBytes(bagFile(rosbag::compression::BZ2));
+  const BagRecord chunk = recordsOf(compressed)[1];
+  ASSERT_EQ(chunk.op, 5);
+  compressed[chunk.dataAt + 10] ^= 0x55;
+  EXPECT_EQ(refusal(dir, compressed),
+            prefix + "the chunk at byte " + std::to_string(chunk.at) + " does not decompress as bz2)");
 }
 
 TEST(BagSequence, RejectsLayoutsItCannotReadNamingTheFields) {

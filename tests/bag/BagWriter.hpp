@@ -75,8 +75,10 @@ inline geometry_msgs::Transform transform(const Eigen::Isometry3d& t) {
 
 // Writes a generated sequence as a robot would record it: the scans on /points, the robot's
 // odometry (odom -> base_link) on /odom and on /tf, the LiDAR's mounting on /tf_static.
-inline void writeBag(const sim::GeneratedSequence& sequence, const std::string& file) {
+inline void writeBag(const sim::GeneratedSequence& sequence, const std::string& file,
+                     rosbag::compression::CompressionType compression = rosbag::compression::Uncompressed) {
   rosbag::Bag bag(file, rosbag::bagmode::Write);
+  bag.setCompression(compression);
   tf2_msgs::TFMessage mount;
   geometry_msgs::TransformStamped fixed;
   fixed.header.stamp = ros::Time(kStartTime);

@@ -21,8 +21,6 @@
 #include "dor/sim/KittiWriter.hpp"
 #include "dor/sim/Sequence.hpp"
 #ifdef DOR_HAVE_BAG
-#include <rosbag/view.h>
-
 #include "../bag/BagWriter.hpp"
 #endif
 
@@ -67,15 +65,6 @@ dor::sim::GeneratedSequence cut(dor::sim::GeneratedSequence seq) {
   }
   return seq;
 }
-
-#ifdef DOR_HAVE_BAG
-// The bag again with its chunks compressed.
-void writeCompressed(const fs::path& from, const fs::path& to, rosbag::compression::CompressionType type) {
-  rosbag::Bag in(from.string(), rosbag::bagmode::Read), out(to.string(), rosbag::bagmode::Write);
-  out.setCompression(type);
-  for (const auto& m : rosbag::View(in)) out.write(m.getTopic(), m.getTime(), m, m.getConnectionHeader());
-}
-#endif
 
 }  // namespace
 
@@ -158,8 +147,8 @@ int main(int argc, char** argv) {
 #ifdef DOR_HAVE_BAG
   // A bag as a robot records one: the scans, odometry, /tf and /tf_static; and compressed.
   dor::bag::test::writeBag(seq, (dir / "bag/drive.bag").string());
-  writeCompressed(dir / "bag/drive.bag", dir / "bag/bz2.bag", rosbag::compression::BZ2);
-  writeCompressed(dir / "bag/drive.bag", dir / "bag/lz4.bag", rosbag::compression::LZ4);
+  dor::bag::test::writeBag(seq, (dir / "bag/bz2.bag").string(), rosbag::compression::BZ2);
+  dor::bag::test::writeBag(seq, (dir / "bag/lz4.bag").string(), rosbag::compression::LZ4);
 #endif
 
   // Dictionaries: the formats' keywords, the parameters' keys.

@@ -8,13 +8,11 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <stdexcept>
-#include <string_view>
 
+#include "BagStructure.hpp"
 #include "PointCloud2.hpp"
 #include "dor/bag/PoseBuffer.hpp"
 
@@ -26,39 +24,8 @@ constexpr const char* kOdometry = "nav_msgs/Odometry";
 constexpr const char* kTf = "tf2_msgs/TFMessage";
 constexpr const char* kTfStatic = "/tf_static";
 
-// rosbag allocates what a record's length field claims before it reads the record, so a corrupt
-// length (gigabytes, in a file of kilobytes) would take the memory first: every record of the
-// file (4-byte header length, header, 4-byte data length, data) must fit in what is left of it.
-void checkRecordLengths(const std::string& file) {
-  constexpr std::string_view kMagic = "#ROSBAG V2.0\n";
-  std::ifstream in(file, std::ios::binary);
-  std::string magic(kMagic.size(), '\0');
-  if (!in.read(magic.data(), static_cast<std::streamsize>(magic.size())) || magic != kMagic)
-    return;  // rosbag names what it is instead
-  std::error_code error;
-  const std::uint64_t size = std::filesystem::file_size(file, error);
-  if (error) return;
-  std::uint64_t at = kMagic.size();
-  while (at < size) {
-    for (const char* part : {"header", "data"}) {
-      unsigned char bytes[4] = {};
-      if (size - at < 4 || !in.read(reinterpret_cast<char*>(bytes), 4))
-        throw std::runtime_error(file + ": not a readable ROS 1 bag (cut off in a record at byte " +
-                                 std::to_string(at) + ")");
-      const std::uint64_t length = bytes[0] | bytes[1] << 8 | bytes[2] << 16 | std::uint64_t(bytes[3]) << 24;
-      at += 4;
-      if (length > size - at)
-        throw std::runtime_error(file + ": not a readable ROS 1 bag (a record's " + part + " at byte " +
-                                 std::to_string(at - 4) + " claims " + std::to_string(length) +
-                                 " bytes, the file has " + std::to_string(size - at) + " left)");
-      at += length;
-      in.seekg(static_cast<std::streamoff>(at));
-    }
-  }
-}
-
 void openBag(rosbag::Bag& bag, const std::string& file) {
-  checkRecordLengths(file);
+  checkBagStructure(file);
   try {
     bag.open(file, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {
