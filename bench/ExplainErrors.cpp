@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   dor::FramePair pair;
-  std::vector<std::uint32_t> truth;
+  std::vector<std::uint32_t> truth, truthB;
+  std::map<std::uint32_t, std::string> names;  // by instance, for generated scenes
   dor::PipelineParams params;
   if (std::string(argv[1]) == "--scenario" && argc >= 6) {
     const double gap = std::stod(argv[5]);
@@ -35,6 +36,8 @@ int main(int argc, char** argv) {
     pair.b = seq.frames[1].frame;
     pair.b_to_a = seq.transformBToA(0, 1);
     truth = seq.frames[0].labels;
+    truthB = seq.frames[1].labels;
+    for (const auto& o : seq.objects) names[o.instance] = o.name;
     for (int k = 6; k < argc; ++k) {
       const std::string set = argv[k];
       const auto eq = set.find('=');
@@ -69,17 +72,36 @@ int main(int argc, char** argv) {
     if (id < 0) continue;
     (dor::isMovingClass(truth[i] & 0xFFFF) ? counts[id].first : counts[id].second)++;
   }
+  // The objects a cluster holds, most points first: "parked-right-1 230, building-9 12".
+  const auto objectsOf = [&](const dor::Cluster& c) {
+    const auto& labels = c.frame == 0 ? truth : truthB;
+    std::map<std::uint32_t, int> count;
+    for (int i : c.indices)
+      if (static_cast<std::size_t>(i) < labels.size()) ++count[labels[static_cast<std::size_t>(i)] >> 16];
+    std::vector<std::pair<int, std::uint32_t>> ranked;
+    for (const auto& [instance, n] : count) ranked.emplace_back(-n, instance);
+    std::sort(ranked.begin(), ranked.end());
+    std::string out;
+    for (std::size_t k = 0; k < ranked.size() && k < 3; ++k) {
+      const auto name = names.find(ranked[k].second);
+      out += (k ? ", " : "") +
+             (name != names.end() ? name->second : "instance " + std::to_string(ranked[k].second)) + " " +
+             std::to_string(-ranked[k].first);
+    }
+    return out;
+  };
   for (const auto& c : result.clusters) {
     if (c.frame != 0) continue;
     const auto [moving, still] = counts[c.id];
     const bool wrong = c.dynamic ? still > moving : moving > still;
     if (!wrong && !(c.dynamic && still > 0) && !(!c.dynamic && moving > 0)) continue;
-    std::printf("\ncluster %d: %zu points (%d moving, %d static) at %.1f m, %s\n  %s\n", c.id,
-                c.indices.size(), moving, still, c.range, c.dynamic ? "REMOVED" : "KEPT", c.reason.c_str());
+    std::printf("\ncluster %d: %zu points (%d moving, %d static) at %.1f m, %s%s\n  %s\n", c.id,
+                c.indices.size(), moving, still, c.range, c.dynamic ? "REMOVED" : "KEPT",
+                names.empty() ? "" : (" [" + objectsOf(c) + "]").c_str(), c.reason.c_str());
     if (c.match >= 0) {
       const auto& partner = result.clusters[static_cast<std::size_t>(c.match)];
-      std::printf("  tracked onto B's cluster %d (%zu points), %s\n", partner.id, partner.indices.size(),
-                  partner.reason.c_str());
+      std::printf("  tracked onto B's cluster %d (%zu points%s), %s\n", partner.id, partner.indices.size(),
+                  names.empty() ? "" : (": " + objectsOf(partner)).c_str(), partner.reason.c_str());
     }
   }
   // Moving points no cluster holds.

@@ -13,6 +13,10 @@ namespace {
 // rad added to the angular reach of a search: covers float rounding of the angles.
 constexpr double kAngleSlack = 1e-5;
 
+// Rows searched above and below a ray for the beam nearest to it: past the widest gap between
+// the beams of the sensors DOR knows (VLP-32C: 1.33 deg, four rows of its 0.33-deg spacing).
+constexpr int kBeamGapRows = 8;
+
 }  // namespace
 
 RangeImage::RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
@@ -75,6 +79,46 @@ float RangeImage::nearestAround(const Eigen::Vector3f& p, int window) const {
     for (int dc = -window; dc <= window; ++dc)
       nearest = std::min(nearest, nearest_[cell(r, (col + dc + cols_) % cols_)]);
   return nearest;
+}
+
+float RangeImage::rangeBetweenBeams(const Eigen::Vector3f& p, int window) const {
+  int row, col;
+  if (rowCount_ == 0 || !cellOf(p, row, col)) return INFINITY;
+  const int lastRow = firstRow_ + rowCount_ - 1;
+  const auto elevationOf = [&](const Eigen::Vector3f& q) {
+    const Eigen::Vector3f d = q - origin_;
+    return std::atan2(d.z(), std::hypot(d.x(), d.y()));
+  };
+  const float pElevation = elevationOf(p);
+  // The nearest return of the first row holding one on the side `step` points to (p's own row
+  // holds both sides, told apart by elevation): its range and elevation; false when none within
+  // kBeamGapRows.
+  const auto nearestBeam = [&](int step, float& range, float& elevation) {
+    for (int k = 0, r = row; k <= kBeamGapRows && r >= firstRow_ && r <= lastRow; ++k, r += step) {
+      range = INFINITY;
+      for (int dc = -window; dc <= window; ++dc) {
+        const std::size_t c = cell(r, (col + dc + cols_) % cols_);
+        for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
+          const Eigen::Vector3f q(x_[i], y_[i], z_[i]);
+          const float qElevation = elevationOf(q);
+          if (k == 0 && (step < 0) != (qElevation <= pElevation)) continue;
+          const float qRange = rangeTo(q);
+          if (qRange < range) range = qRange, elevation = qElevation;
+        }
+      }
+      if (std::isfinite(range)) return true;
+    }
+    return false;
+  };
+  float below, belowElevation = 0, above, aboveElevation = 0;
+  const bool hasBelow = nearestBeam(-1, below, belowElevation);
+  const bool hasAbove = nearestBeam(1, above, aboveElevation);
+  if (!hasBelow || !hasAbove) return hasBelow ? below : hasAbove ? above : INFINITY;
+  if (aboveElevation <= belowElevation) return std::max(below, above);
+  // Inverse range, which for a plane is (near enough) linear in elevation: a pavement's range
+  // grows ever faster towards the horizon, and a linear blend of ranges would put it beyond.
+  const float t = std::clamp((pElevation - belowElevation) / (aboveElevation - belowElevation), 0.f, 1.f);
+  return 1 / ((1 - t) / below + t / above);
 }
 
 bool RangeImage::hasPointWithin(const Eigen::Vector3f& p, float distance) const {

@@ -210,7 +210,8 @@ std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& quer
     const float margin =
         static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range);
     if (!std::isfinite(seen)) return Nothing;
-    if (seen > range + margin) return Through;
+    if (seen > range + margin)
+      return image.rangeBetweenBeams(p, params.visibility.image_window) > range + margin ? Through : Nothing;
     if (seen < range - margin) return Nearer;
     return There;
   };

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 #include "TestScenes.hpp"
@@ -148,6 +149,37 @@ TEST(Stages, VisibilityTellsVacatedFromOccludedAndUnobserved) {
       visibilityChange(a, query, behind, finiteIndices(behind), p, {0, 0, 0}, {0, 0, 0}, ScanResolution{});
   EXPECT_EQ(std::count(unobserved.begin(), unobserved.end(), Evidence::Unobserved),
             static_cast<long>(query.size()));
+}
+
+// A pavement seen at a grazing angle by beams 1.2 deg apart, in image rows of 0.33 deg (a
+// VLP-32C's): the other frame's points of it lie between the beams, where the beam above returns
+// farther and the one below nearer. That is no evidence the place is empty; a car's face above
+// the same pavement, with the pavement seen behind it, is.
+TEST(Stages, APavementBetweenSparseBeamsIsNotSeenThrough) {
+  constexpr float kDeg = static_cast<float>(M_PI / 180), kHeight = 1.7f;
+  const auto onPavement = [&](float elevationDeg, float azimuthDeg) {
+    const float el = elevationDeg * kDeg, az = azimuthDeg * kDeg;
+    const float range = kHeight / std::sin(-el);
+    return Point{range * std::cos(el) * std::cos(az), range * std::cos(el) * std::sin(az),
+                 range * std::sin(el), 0};
+  };
+  Cloud reference;
+  for (float el = -3.0f; el >= -7.9f; el -= 1.2f)
+    for (float az = -10; az <= 10; az += 0.2f) reference.push_back(onPavement(el, az));
+  Cloud query;
+  for (float el = -3.3f; el >= -8.0f; el -= 1.2f)
+    for (float az = -5; az <= 5; az += 0.4f) query.push_back(onPavement(el, az));
+  const std::size_t faceStart = query.size();
+  for (float y = -1; y <= 1; y += 0.1f)
+    for (float z = -1.13f; z <= -1.07f; z += 0.02f)
+      query.push_back(Point{15, y, z, 0});  // at the -4.2 deg beam
+  ScanResolution resolution;
+  resolution.elevation_rad = 0.33 * M_PI / 180;
+  const auto evidence = visibilityChange(query, finiteIndices(query), reference, finiteIndices(reference),
+                                         ChangeParams{}, {0, 0, 0}, {0, 0, 0}, resolution);
+  const auto pavementEnd = evidence.begin() + static_cast<long>(faceStart);
+  EXPECT_EQ(std::count(evidence.begin(), pavementEnd, Evidence::Vacated), 0);
+  EXPECT_EQ(std::count(pavementEnd, evidence.end(), Evidence::Vacated), evidence.end() - pavementEnd);
 }
 
 TEST(Stages, RangeImageKeepsTheNearestReturnPerCell) {

@@ -26,6 +26,13 @@ class RangeImage {
   // none of them holds a return.
   float nearestAround(const Eigen::Vector3f& p, int window) const;
   float rangeTo(const Eigen::Vector3f& p) const { return (p - origin_).norm(); }
+  // The range the image would hold right at the direction to `p`: interpolated (its inverse) in
+  // elevation between the nearest returns below and above it (within `window` columns, in the first rows
+  // holding one each way); the one side's where only one holds one, +inf where neither does.
+  // Where the beams are sparser than the rows, no ray may pass right through p's place, and of a
+  // surface seen at a grazing angle (a pavement) the beam below returns nearer, the one above
+  // farther: neither alone says whether the place is empty.
+  float rangeBetweenBeams(const Eigen::Vector3f& p, int window) const;
   // Whether a point of the image lies nearer than `distance` to `p` (squared distances compared
   // in float, as PointIndex::nearestWithin decides). Exact: it reads every cell in the directions
   // a point that near can have.

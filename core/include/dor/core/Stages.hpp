@@ -35,7 +35,8 @@ std::vector<Indices> extractClusters(const Cloud& cloud, const Indices& indices,
 // What the other frame says about each query point.
 enum class Evidence : std::uint8_t {
   Matched,     // the other frame has a point there (same leaf, or within the match tolerance)
-  Vacated,     // it has none, and it saw through that place (its return on that ray is farther)
+  Vacated,     // it has none, and it saw through that place (its return on that ray is farther,
+               // and so is the one interpolated between the beams below and above it)
   Occluded,    // it has none, but its return on that ray is nearer: hidden, no evidence
   Unobserved,  // it has no return on that ray (out of range or field of view)
   NotJudged,   // nearer than min_range or beyond max_range from the query frame's sensor
