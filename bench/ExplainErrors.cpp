@@ -1,9 +1,12 @@
 // Which clusters a run got wrong against ground truth, and why it decided so: for tuning the
 // decision. Prints; asserts nothing.
 //   dor_explain SEQ_DIR I J        a KITTI-style sequence with labels/ for scan I
-//   dor_explain --demo SEED GAP [curve]   the generated street (straight or curved), frames 0 and 1
+//   dor_explain --demo SEED GAP [curve] [beams=N] [KEY=VALUE...]   the generated street (straight or
+//     curved), frames 0 and 1
 //   dor_explain --scenario SENSOR CASE SEED GAP [KEY=VALUE...]   a cell of `dor matrix`
+// Clusters of both frames are shown where frame B has labels.
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 
@@ -20,7 +23,8 @@
 int main(int argc, char** argv) {
   if (argc < 4) {
     std::fprintf(stderr,
-                 "usage: dor_explain SEQ_DIR I J | --demo SEED GAP | --scenario SENSOR CASE SEED GAP "
+                 "usage: dor_explain SEQ_DIR I J | --demo SEED GAP [curve] [beams=N] [KEY=VALUE...] | "
+                 "--scenario SENSOR CASE SEED GAP "
                  "[KEY=VALUE...]\n");
     return 2;
   }
@@ -47,7 +51,16 @@ int main(int argc, char** argv) {
     dor::sim::SceneConfig config;
     config.seed = static_cast<std::uint32_t>(std::stoul(argv[2]));
     config.gap = std::stod(argv[3]);
-    if (argc > 4 && std::string(argv[4]) == "curve") config.motion = dor::sim::SceneConfig::Motion::Curve;
+    for (int k = 4; k < argc; ++k) {
+      const std::string arg = argv[k];
+      const auto eq = arg.find('=');
+      if (arg == "curve")
+        config.motion = dor::sim::SceneConfig::Motion::Curve;
+      else if (arg.rfind("beams=", 0) == 0)
+        config.lidar.beams = std::stoi(arg.substr(6));
+      else if (eq != std::string::npos)
+        dor::setParam(params, arg.substr(0, eq), std::stod(arg.substr(eq + 1)));
+    }
     const auto seq = dor::sim::generateSequence(config);
     pair.a = seq.frames[0].frame;
     pair.b = seq.frames[1].frame;
@@ -65,12 +78,14 @@ int main(int argc, char** argv) {
   const auto eval = dor::evaluate(result.a.labels, truth, pair.a.cloud.get());
   std::printf("SA %.2f DA %.2f IoU %.2f objects %d/%d\n", eval.sa, eval.da, eval.iou, eval.objects_correct,
               eval.objects);
-  // Per cluster of A: its points that are truly moving and truly static.
+  // Per cluster: its points that are truly moving and truly static (B's only where B has labels).
   std::map<int, std::pair<int, int>> counts;  // id -> (moving, static)
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    const int id = result.a.cluster[i];
-    if (id < 0) continue;
-    (dor::isMovingClass(truth[i] & 0xFFFF) ? counts[id].first : counts[id].second)++;
+  for (const auto& c : result.clusters) {
+    const auto& labels = c.frame == 0 ? truth : truthB;
+    for (int i : c.indices)
+      if (static_cast<std::size_t>(i) < labels.size())
+        (dor::isMovingClass(labels[static_cast<std::size_t>(i)] & 0xFFFF) ? counts[c.id].first
+                                                                          : counts[c.id].second)++;
   }
   // The objects a cluster holds, most points first: "parked-right-1 230, building-9 12".
   const auto objectsOf = [&](const dor::Cluster& c) {
@@ -90,18 +105,43 @@ int main(int argc, char** argv) {
     }
     return out;
   };
-  for (const auto& c : result.clusters) {
-    if (c.frame != 0) continue;
-    const auto [moving, still] = counts[c.id];
-    const bool wrong = c.dynamic ? still > moving : moving > still;
-    if (!wrong && !(c.dynamic && still > 0) && !(!c.dynamic && moving > 0)) continue;
-    std::printf("\ncluster %d: %zu points (%d moving, %d static) at %.1f m, %s%s\n  %s\n", c.id,
-                c.indices.size(), moving, still, c.range, c.dynamic ? "REMOVED" : "KEPT",
-                names.empty() ? "" : (" [" + objectsOf(c) + "]").c_str(), c.reason.c_str());
-    if (c.match >= 0) {
-      const auto& partner = result.clusters[static_cast<std::size_t>(c.match)];
-      std::printf("  tracked onto B's cluster %d (%zu points%s), %s\n", partner.id, partner.indices.size(),
-                  names.empty() ? "" : (": " + objectsOf(partner)).c_str(), partner.reason.c_str());
+  // DOR_EXPLAIN_OBJECT=truck-overtaking also shows the clusters holding that object, right or wrong.
+  const char* object = std::getenv("DOR_EXPLAIN_OBJECT");
+  const std::string wanted = object ? object : "";
+  for (const int frame : {0, 1}) {
+    if (frame == 1 && truthB.empty()) break;
+    if (!wanted.empty()) {
+      // Where the object's points went: by label, and how many sit in a cluster.
+      const auto& labels = frame == 0 ? truth : truthB;
+      const auto& out = frame == 0 ? result.a : result.b;
+      std::map<std::string, int> byLabel;
+      int clustered = 0;
+      for (std::size_t i = 0; i < labels.size(); ++i) {
+        const auto name = names.find(labels[i] >> 16);
+        if (name == names.end() || name->second != wanted) continue;
+        ++byLabel[dor::labelName(static_cast<dor::PointLabel>(out.labels[i]))];
+        clustered += out.cluster[i] >= 0;
+      }
+      std::printf("\n%s in %s:", wanted.c_str(), frame == 0 ? "A" : "B");
+      for (const auto& [label, n] : byLabel) std::printf(" %s %d", label.c_str(), n);
+      std::printf(", %d in clusters\n", clustered);
+    }
+    for (const auto& c : result.clusters) {
+      if (c.frame != frame) continue;
+      const auto [moving, still] = counts[c.id];
+      const bool wrong = c.dynamic ? still > moving : moving > still;
+      const bool shown = !wanted.empty() && objectsOf(c).find(wanted) != std::string::npos;
+      if (!shown && !wrong && !(c.dynamic && still > 0) && !(!c.dynamic && moving > 0)) continue;
+      std::printf("\n%s cluster %d: %zu points (%d moving, %d static) at %.1f m, %s%s\n  %s\n",
+                  frame == 0 ? "A's" : "B's", c.id, c.indices.size(), moving, still, c.range,
+                  c.dynamic ? "REMOVED" : "KEPT", names.empty() ? "" : (" [" + objectsOf(c) + "]").c_str(),
+                  c.reason.c_str());
+      if (c.match >= 0) {
+        const auto& partner = result.clusters[static_cast<std::size_t>(c.match)];
+        std::printf("  tracked onto %s cluster %d (%zu points%s), %s\n", frame == 0 ? "B's" : "A's",
+                    partner.id, partner.indices.size(),
+                    names.empty() ? "" : (": " + objectsOf(partner)).c_str(), partner.reason.c_str());
+      }
     }
   }
   // Moving points no cluster holds.

@@ -111,17 +111,22 @@ ClusterDecision decideCluster(const ClusterEvidence& e, const DecisionParams& pa
     }
     const double floor = std::max({e.min_shift, m.moving_speed * e.gap, 1e-3});
     motion.vote = clamp1(std::log2(std::max(observable, 1e-6) / floor));
-    const double aligned = ramp(e.aligned_share, m.min_aligned_share - 0.25, m.min_aligned_share);
     // Registered the other way, a real motion comes out reversed; a fit to noise does not.
     const double reverse = e.reverse_error / std::max(static_cast<double>(e.shift.norm()), floor);
     const double consistent = e.mutual ? ramp(1 - reverse, 0.0, 0.5) : 0.0;
+    // Where the two agree, the better aligned way counts: part of an object one frame saw may
+    // be out of the other's view, which lowers that way's share without making the motion doubtful.
+    const double alignedShare =
+        e.mutual ? std::max(e.aligned_share, e.reverse_aligned_share) : e.aligned_share;
+    const double aligned = ramp(alignedShare, m.min_aligned_share - 0.25, m.min_aligned_share);
     // A registered translation beyond the match tolerance left places that were seen empty,
     // unless hidden; with none seen, the registration alone is not enough.
     const bool leaves = e.registered_shift > e.match_tolerance;
     motion.weight = aligned * consistent * (leaves ? confirmed : 1.0);
     motion.text =
         "tracked " + fixed(d.speed, 1) + " m/s (" + fixed(100 * observable, 0) + " cm against " +
-        fixed(100 * floor, 0) + " cm measurable" + note + "), " + percent(e.aligned_share) + " aligned, " +
+        fixed(100 * floor, 0) + " cm measurable" + note + "), " + percent(e.aligned_share) + " aligned" +
+        (e.mutual ? " (" + percent(e.reverse_aligned_share) + " the other way)" : std::string()) + ", " +
         (e.mutual ? "reverse registration " + (consistent >= 1
                                                    ? std::string("agrees")
                                                    : "off by " + fixed(100 * e.reverse_error, 0) + " cm")

@@ -43,6 +43,18 @@ class Shadow {
   float lateral_, top_, azimuth_ = 0, halfWidth_ = 0, nearest_ = INFINITY, farthest_ = 0;
 };
 
+// Its registration found it in place, and could have seen it move: a slice of one or two scan
+// lines looks still on a surface moving under it (the lines stay where the beams are).
+bool heldInPlace(const Cluster& c, const GrowthFrame& fs) {
+  const auto sensor = static_cast<std::size_t>(fs.sensors.dominant(c.indices));
+  const Eigen::Vector3f d = c.centroid - fs.sensors.origins[sensor];
+  const double lineSpacing =
+      d.norm() * fs.resolution[sensor].lineSpacingAt(std::atan2(d.z(), d.head<2>().norm()));
+  if (c.max.z() - c.min.z() < 2 * lineSpacing) return false;
+  return std::any_of(c.cues.begin(), c.cues.end(),
+                     [](const Cue& cue) { return cue.name == "motion" && cue.score() < 0; });
+}
+
 void markDynamic(Cluster& c, const Indices& points, FrameLabels& out) {
   for (int i : points) {
     out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
@@ -79,6 +91,13 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
       const bool hidden =
           std::all_of(c.indices.begin(), c.indices.end(), [&](int i) { return inShadow(owner, i); });
       if (!hidden) continue;
+      // Registered in place itself: an object of its own behind the removed one (a parked car
+      // behind a passing truck), not a part of it, which would have moved with it.
+      if (heldInPlace(c, fs)) {
+        c.reason += "; in the shadow of removed cluster " + std::to_string(clusters[owner].id) +
+                    " but not part of it: its own registration holds it in place";
+        break;
+      }
       c.dynamic = true;
       c.part_of = clusters[owner].id;
       c.rule = "in the shadow of a removed cluster";

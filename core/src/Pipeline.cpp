@@ -271,10 +271,11 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   e.aligned_share = track.motion.inlier_share;
   e.face_normal = track.face_normal;
   e.mutual = mutualPartner(self.tracks, other.tracks, k);
-  if (e.mutual)
-    e.reverse_error = (translation + other.tracks[static_cast<std::size_t>(track.partner)].motion.translation)
-                          .head<2>()
-                          .norm();
+  if (e.mutual) {
+    const ClusterMotion& back = other.tracks[static_cast<std::size_t>(track.partner)].motion;
+    e.reverse_error = (translation + back.translation).head<2>().norm();
+    e.reverse_aligned_share = back.inlier_share;
+  }
   // The places its registered translation left, and where its partner's did: the evidence was
   // taken through the same B-to-A transform, so the translation to test is the registered one,
   // background included.
@@ -427,7 +428,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     forBoth([&](FrameStages& f, const Frame&, const Eigen::Matrix4d& toA) {
       // The sensor's up axis in A's coordinates.
       const Eigen::Vector3f up = (toA.topLeftCorner<3, 3>() * Eigen::Vector3d::UnitZ()).cast<float>();
-      f.ground = removeGround(*f.cloud, f.outliers.inliers, params.ground, up);
+      f.ground = removeGround(*f.cloud, f.outliers.inliers, params.ground, up, f.sensors.origins);
     });
     s.stats[2].points_a = A.ground.rest.size();
     s.stats[2].points_b = B.ground.rest.size();
@@ -480,7 +481,14 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
                               c)
               : std::vector<ClusterTrack>{};
     };
-    auto judgeBoth = [&] { tbb::parallel_invoke([&] { judge(A, B); }, [&] { judge(B, A); }); };
+    auto judgeBoth = [&] {
+      tbb::parallel_invoke([&] { judge(A, B); }, [&] { judge(B, A); });
+      reconcileTracks({*A.judged, A.clusters, A.judgedSensors, A.resolution},
+                      {*B.judged, B.clusters, B.judgedSensors, B.resolution}, A.tracks, B.tracks, c);
+      if (!A.partTracks.empty() && !B.partTracks.empty())
+        reconcileTracks({*A.judged, A.parts, A.judgedSensors, A.resolution},
+                        {*B.judged, B.parts, B.judgedSensors, B.resolution}, A.partTracks, B.partTracks, c);
+    };
     if (c.visibility.enabled)
       tbb::parallel_invoke([&] { A.image = imageOf(A); }, [&] { B.image = imageOf(B); });
     judgeBoth();
@@ -661,9 +669,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         result.clusters.push_back(std::move(c));
       }
       if (params.decision.growth.enabled)
-        growDynamicClusters(result.clusters, firstCluster,
-                            {*fs.judged, fs.judgedSensors, fs.ground.ground, fs.judgedPlanes, fs.finite}, out,
-                            static_cast<float>(params.cluster.tolerance), params.decision.growth);
+        growDynamicClusters(
+            result.clusters, firstCluster,
+            {*fs.judged, fs.judgedSensors, fs.ground.ground, fs.judgedPlanes, fs.finite, fs.resolution}, out,
+            static_cast<float>(params.cluster.tolerance), params.decision.growth);
     }
     // Tracked onto: the result's cluster that holds the partner's first point.
     for (std::size_t k = 0; k < result.clusters.size(); ++k) {

@@ -60,7 +60,7 @@ OutlierResult removeOutliers(const Cloud& cloud, const Indices& indices, const O
 }
 
 GroundResult removeGround(const Cloud& cloud, const Indices& indices, const GroundParams& params,
-                          const Eigen::Vector3f& up) {
+                          const Eigen::Vector3f& up, const std::vector<Eigen::Vector3f>& sensorOrigins) {
   GroundResult result;
   result.rest = indices;
   if (!params.enabled || params.max_planes == 0) return result;
@@ -79,6 +79,20 @@ GroundResult removeGround(const Cloud& cloud, const Indices& indices, const Grou
   }
   seg.setInputCloud(shared);
   std::vector<char> isGround(cloud.size(), 0);
+  // The ground lies below every sensor: most of a plane's points do, by more than its inlier
+  // distance. The band of returns a sensor's near-horizontal beams draw on whatever they hit at
+  // its own height (a truck alongside fills a wide one) fits a plane too, as does a ceiling.
+  const auto belowEverySensor = [&](const pcl::Indices& inliers) {
+    std::vector<float> heights(inliers.size());
+    return !inliers.empty() &&
+           std::all_of(sensorOrigins.begin(), sensorOrigins.end(), [&](const Eigen::Vector3f& o) {
+             for (std::size_t k = 0; k < inliers.size(); ++k)
+               heights[k] = up.dot(cloud[static_cast<std::size_t>(inliers[k])].getVector3fMap() - o);
+             const auto median = heights.begin() + static_cast<std::ptrdiff_t>(heights.size() / 2);
+             std::nth_element(heights.begin(), median, heights.end());
+             return *median < -params.distance_threshold;
+           });
+  };
   for (int plane = 0; plane < params.max_planes; ++plane) {
     if (result.rest.size() < static_cast<std::size_t>(params.min_plane_points)) break;
     // RANSAC finds the plane on an even sample; every point is then tested against it and the
@@ -88,13 +102,29 @@ GroundResult removeGround(const Cloud& cloud, const Indices& indices, const Grou
     const std::size_t stride = std::max<std::size_t>(1, result.rest.size() / kSample);
     auto sample = std::make_shared<pcl::Indices>();
     for (std::size_t k = 0; k < result.rest.size(); k += stride) sample->push_back(result.rest[k]);
-    seg.setIndices(sample);
-    pcl::PointIndices sampleInliers;
-    pcl::ModelCoefficients coefficients;
-    seg.segment(sampleInliers, coefficients);
-    if (coefficients.values.size() != 4) break;
-    Eigen::Vector4f model(coefficients.values[0], coefficients.values[1], coefficients.values[2],
-                          coefficients.values[3]);
+    Eigen::Vector4f model;
+    bool found = false;
+    // A plane that is not the ground leaves the sample and the search goes on in what is left:
+    // at most each sensor's horizon band and a ceiling are passed over.
+    const std::size_t attempts = sensorOrigins.size() + 2;
+    for (std::size_t attempt = 0; attempt < attempts; ++attempt) {
+      if (sample->size() < static_cast<std::size_t>(params.min_plane_points) / stride) break;
+      seg.setIndices(sample);
+      pcl::PointIndices sampleInliers;
+      pcl::ModelCoefficients coefficients;
+      seg.segment(sampleInliers, coefficients);
+      if (coefficients.values.size() != 4) break;
+      model = Eigen::Vector4f(coefficients.values[0], coefficients.values[1], coefficients.values[2],
+                              coefficients.values[3]);
+      found = belowEverySensor(sampleInliers.indices);
+      if (found) break;
+      std::vector<char> drop(cloud.size(), 0);
+      for (int i : sampleInliers.indices) drop[static_cast<std::size_t>(i)] = 1;
+      sample->erase(std::remove_if(sample->begin(), sample->end(),
+                                   [&](int i) { return drop[static_cast<std::size_t>(i)] != 0; }),
+                    sample->end());
+    }
+    if (!found) break;
     pcl::SampleConsensusModelPlane<Point> planeModel(shared, false);
     auto inliers = std::make_shared<pcl::Indices>();
     for (int pass = 0; pass < 2; ++pass) {

@@ -46,34 +46,49 @@ Shape shapeOf(const Cloud& cloud, const Indices& members, const TrackingParams& 
   return {std::sqrt(std::max(0.f, solver.eigenvalues()(0))), solver.eigenvectors().col(0)};
 }
 
+// Far away the samples are sparse: a point aligns when it is within the spacing of the scan
+// lines there.
+float inlierDistanceOf(const ClusteredFrame& frame, const Indices& members, const Eigen::Vector3f& centroid,
+                       const TrackingParams& params) {
+  const auto sensor = static_cast<std::size_t>(frame.sensors.dominant(members));
+  const Eigen::Vector3f d = centroid - frame.sensors.origins[sensor];
+  const double elevation = std::atan2(d.z(), d.head<2>().norm());
+  return static_cast<float>(
+      std::max(params.min_inlier_distance, d.norm() * frame.resolutions[sensor].lineSpacingAt(elevation)));
+}
+
 }  // namespace
 
-ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
-                              const Indices& to, float inlierDistance, const TrackingParams& params) {
-  ClusterMotion best;
-  if (from.empty() || to.empty()) return best;
-  // An evenly strided sample is enough to register a rigid object and bounds the cost.
-  Indices sample;
-  const std::size_t stride =
-      std::max<std::size_t>(1, from.size() / static_cast<std::size_t>(params.registration_points));
-  for (std::size_t k = 0; k < from.size(); k += stride) sample.push_back(from[k]);
-  const PointIndex target(toCloud, to);
-  auto centroid = [](const Cloud& c, const Indices& idx) {
-    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-    for (int i : idx) sum += c[static_cast<std::size_t>(i)].getVector3fMap();
-    return Eigen::Vector3f(sum / static_cast<float>(idx.size()));
-  };
-  auto align = [&](Eigen::Vector3f t) {
+namespace {
+
+// Point-to-point ICP of an even sample of one cluster onto another: from a start translation,
+// and the share of the sample it aligns within `inlierDistance`.
+class Registration {
+ public:
+  Registration(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud, const Indices& to,
+               float inlierDistance, const TrackingParams& params)
+      : fromCloud_(fromCloud),
+        toCloud_(toCloud),
+        target_(toCloud, to),
+        inlierDistance_(inlierDistance),
+        params_(params) {
+    // An evenly strided sample is enough to register a rigid object and bounds the cost.
+    const std::size_t stride =
+        std::max<std::size_t>(1, from.size() / static_cast<std::size_t>(params.registration_points));
+    for (std::size_t k = 0; k < from.size(); k += stride) sample_.push_back(from[k]);
+  }
+
+  ClusterMotion alignedFrom(Eigen::Vector3f t) const {
     for (int iteration = 0; iteration < 15; ++iteration) {
       // Wide correspondences first to reach the object, then tight ones to settle on it.
-      const auto gate = static_cast<float>(params.registration_gate * (iteration < 5 ? 1.0 : 0.4));
+      const auto gate = static_cast<float>(params_.registration_gate * (iteration < 5 ? 1.0 : 0.4));
       Eigen::Vector3f shift = Eigen::Vector3f::Zero();
       int used = 0;
-      for (int i : sample) {
-        const Eigen::Vector3f p = fromCloud[static_cast<std::size_t>(i)].getVector3fMap() + t;
-        const PointIndex::Neighbour n = target.nearestWithin(p, gate);
+      for (int i : sample_) {
+        const Eigen::Vector3f p = fromCloud_[static_cast<std::size_t>(i)].getVector3fMap() + t;
+        const PointIndex::Neighbour n = target_.nearestWithin(p, gate);
         if (n.index < 0) continue;
-        shift += toCloud[static_cast<std::size_t>(n.index)].getVector3fMap() - p;
+        shift += toCloud_[static_cast<std::size_t>(n.index)].getVector3fMap() - p;
         ++used;
       }
       if (used == 0) break;
@@ -81,30 +96,48 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
       t += shift;
       if (shift.norm() < 1e-3f) break;
     }
-    return t;
-  };
-  auto score = [&](const Eigen::Vector3f& t) {
+    return scored(t);
+  }
+
+  ClusterMotion scored(const Eigen::Vector3f& t) const {
     ClusterMotion m;
     m.translation = t;
     double sum = 0;
     int inliers = 0;
-    for (int i : sample) {
-      const PointIndex::Neighbour n =
-          target.nearestWithin(fromCloud[static_cast<std::size_t>(i)].getVector3fMap() + t, inlierDistance);
+    for (int i : sample_) {
+      const PointIndex::Neighbour n = target_.nearestWithin(
+          fromCloud_[static_cast<std::size_t>(i)].getVector3fMap() + t, inlierDistance_);
       if (n.index < 0) continue;
       sum += n.distance2;
       ++inliers;
     }
-    m.inlier_share = static_cast<double>(inliers) / static_cast<double>(sample.size());
+    m.inlier_share = static_cast<double>(inliers) / static_cast<double>(sample_.size());
     m.rmse = inliers ? std::sqrt(sum / inliers) : 0;
     return m;
-  };
+  }
+
+ private:
+  const Cloud& fromCloud_;
+  const Cloud& toCloud_;
+  Indices sample_;
+  const PointIndex target_;
+  float inlierDistance_;
+  const TrackingParams& params_;
+};
+
+}  // namespace
+
+ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
+                              const Indices& to, float inlierDistance, const TrackingParams& params) {
+  if (from.empty() || to.empty()) return {};
+  const Registration registration(fromCloud, from, toCloud, to, inlierDistance, params);
   // Staying put is the null hypothesis: a shift must align clearly more points than none does.
-  const ClusterMotion still = score(Eigen::Vector3f::Zero());
-  best = still;
-  for (const Eigen::Vector3f& start : {Eigen::Vector3f(Eigen::Vector3f::Zero()),
-                                       Eigen::Vector3f(centroid(toCloud, to) - centroid(fromCloud, from))}) {
-    const ClusterMotion moved = score(align(start));
+  const ClusterMotion still = registration.scored(Eigen::Vector3f::Zero());
+  ClusterMotion best = still;
+  for (const Eigen::Vector3f& start :
+       {Eigen::Vector3f(Eigen::Vector3f::Zero()),
+        Eigen::Vector3f(centroidOf(toCloud, to) - centroidOf(fromCloud, from))}) {
+    const ClusterMotion moved = registration.alignedFrom(start);
     const bool alignsMore =
         moved.inlier_share > std::max(best.inlier_share, still.inlier_share + params.min_gain);
     // A slow mover shifts by less than the inlier distance: staying put aligns its points too,
@@ -170,19 +203,87 @@ std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const Cluste
         }
       }
       if (track.partner < 0) continue;
-      // Far away the samples are sparse: a point aligns when it is within the spacing of the
-      // scan lines there.
-      const auto sensor = static_cast<std::size_t>(self.sensors.dominant(members));
-      const Eigen::Vector3f d = mine - self.sensors.origins[sensor];
-      const double elevation = std::atan2(d.z(), d.head<2>().norm());
-      const auto inlierDistance = static_cast<float>(
-          std::max(t.min_inlier_distance, d.norm() * self.resolutions[sensor].lineSpacingAt(elevation)));
-      track.motion =
-          registerCluster(self.cloud, members, other.cloud,
-                          other.clusters[static_cast<std::size_t>(track.partner)], inlierDistance, t);
+      track.motion = registerCluster(self.cloud, members, other.cloud,
+                                     other.clusters[static_cast<std::size_t>(track.partner)],
+                                     inlierDistanceOf(self, members, track.centroid, t), t);
     }
   });
   return tracks;
+}
+
+namespace {
+
+// A cluster chosen as partner by clusters of the other frame that it did not choose itself
+// registers onto each of them too and keeps the one it aligns best with (a truck that the
+// nearest centroid paired with the parked car it hides, while the truck of the other frame chose it).
+void chooseAmongChoosers(const ClusteredFrame& self, const ClusteredFrame& other,
+                         std::vector<ClusterTrack>& tracks, const std::vector<ClusterTrack>& otherTracks,
+                         const TrackingParams& t) {
+  std::vector<std::vector<int>> choosers(tracks.size());
+  for (std::size_t k = 0; k < otherTracks.size(); ++k) {
+    const int j = otherTracks[k].partner;
+    // A cluster whose partner chose it back keeps it.
+    if (j >= 0 && tracks[static_cast<std::size_t>(j)].partner >= 0 &&
+        !mutualPartner(tracks, otherTracks, static_cast<std::size_t>(j)))
+      choosers[static_cast<std::size_t>(j)].push_back(static_cast<int>(k));
+  }
+  tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t j) {
+    if (choosers[j].empty()) return;
+    ClusterTrack& track = tracks[j];
+    const float inlierDistance = inlierDistanceOf(self, self.clusters[j], track.centroid, t);
+    for (int k : choosers[j]) {
+      const ClusterMotion motion =
+          registerCluster(self.cloud, self.clusters[j], other.cloud,
+                          other.clusters[static_cast<std::size_t>(k)], inlierDistance, t);
+      // Only a registered shift: no shift aligning better says they overlap, not that they are one.
+      if (!motion.translation.isZero() && motion.inlier_share > track.motion.inlier_share)
+        track.partner = k, track.motion = motion;
+    }
+  });
+}
+
+}  // namespace
+
+void reconcileTracks(const ClusteredFrame& a, const ClusteredFrame& b, std::vector<ClusterTrack>& aTracks,
+                     std::vector<ClusterTrack>& bTracks, const ChangeParams& params) {
+  const TrackingParams& t = params.tracking;
+  const std::vector<ClusterTrack> aChose = aTracks;
+  chooseAmongChoosers(a, b, aTracks, bTracks, t);
+  chooseAmongChoosers(b, a, bTracks, aChose, t);
+  std::vector<std::size_t> disagreeing;  // clusters of A
+  for (std::size_t k = 0; k < aTracks.size(); ++k) {
+    if (!mutualPartner(aTracks, bTracks, k)) continue;
+    const Eigen::Vector3f sum = aTracks[k].motion.translation +
+                                bTracks[static_cast<std::size_t>(aTracks[k].partner)].motion.translation;
+    if (sum.norm() > t.min_inlier_distance) disagreeing.push_back(k);
+  }
+  tbb::parallel_for(std::size_t{0}, disagreeing.size(), [&](std::size_t n) {
+    const std::size_t k = disagreeing[n];
+    const auto j = static_cast<std::size_t>(aTracks[k].partner);
+    const Registration forward(a.cloud, a.clusters[k], b.cloud, b.clusters[j],
+                               inlierDistanceOf(a, a.clusters[k], aTracks[k].centroid, t), t);
+    const Registration backward(b.cloud, b.clusters[j], a.cloud, a.clusters[k],
+                                inlierDistanceOf(b, b.clusters[j], bTracks[j].centroid, t), t);
+    // One rigid motion explains both frames: each side's answer is refined on both, the one that
+    // aligns more of the two clusters' points together wins, and it must align tracking.min_gain
+    // more of them than staying put does.
+    const ClusterMotion stillForward = forward.scored(Eigen::Vector3f::Zero());
+    const ClusterMotion stillBackward = backward.scored(Eigen::Vector3f::Zero());
+    const double stillShare = (stillForward.inlier_share + stillBackward.inlier_share) / 2;
+    double bestShare = -1;
+    ClusterMotion bestForward = stillForward, bestBackward = stillBackward;
+    for (const Eigen::Vector3f& motion :
+         {Eigen::Vector3f(aTracks[k].motion.translation), Eigen::Vector3f(-bTracks[j].motion.translation)}) {
+      if (motion.isZero()) continue;
+      const ClusterMotion there = forward.alignedFrom(motion);
+      const ClusterMotion back = backward.alignedFrom(-there.translation);
+      const double share = (there.inlier_share + back.inlier_share) / 2;
+      if (share > bestShare) bestShare = share, bestForward = there, bestBackward = back;
+    }
+    if (bestShare <= stillShare + t.min_gain) bestForward = stillForward, bestBackward = stillBackward;
+    aTracks[k].motion = bestForward;
+    bTracks[j].motion = bestBackward;
+  });
 }
 
 bool mutualPartner(const std::vector<ClusterTrack>& self, const std::vector<ClusterTrack>& other,

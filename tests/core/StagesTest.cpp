@@ -59,6 +59,30 @@ TEST(Stages, GroundPlaneRemovedWallKept) {
   EXPECT_TRUE(r.warnings.empty());
 }
 
+// A truck alongside, 2.3 m to the right: a sensor's dense near-horizontal beams put a wide band
+// of returns on it at the sensor's own height, more than the sparse road has below.
+TEST(Stages, TheBandOfHorizontalBeamsAtTheSensorsHeightIsNotTheGround) {
+  std::mt19937 rng(3);
+  Cloud cloud;
+  addPlane(cloud, 15, 0.5f, -1.9f, 0.02f, rng);
+  const std::size_t roadPoints = cloud.size();
+  for (float x = -8; x <= 8; x += 0.02f)
+    for (float z = -0.15f; z <= 0.15f; z += 0.05f) cloud.push_back(Point{x, -2.3f, z, 0});
+  const std::size_t bandPoints = cloud.size() - roadPoints;
+  ASSERT_GT(bandPoints, roadPoints);
+  const auto r = removeGround(cloud, finiteIndices(cloud), GroundParams{});
+  ASSERT_EQ(r.planes.size(), 1u);
+  EXPECT_NEAR(std::abs(r.planes[0][3] / r.planes[0][2]), 1.9, 0.05);  // the road, 1.9 m below
+  int bandAsGround = 0;
+  for (int i : r.ground) bandAsGround += static_cast<std::size_t>(i) >= roadPoints;
+  EXPECT_EQ(bandAsGround, 0);
+  EXPECT_GE(r.ground.size(), roadPoints * 98 / 100);
+  // Seen from a sensor 2 m lower (on the road), the band would be above it: no ground at all.
+  const auto fromBelow = removeGround(cloud, finiteIndices(cloud), GroundParams{}, Eigen::Vector3f::UnitZ(),
+                                      {Eigen::Vector3f(0, 0, -2.1f)});
+  EXPECT_TRUE(fromBelow.planes.empty());
+}
+
 TEST(Stages, NoPlaneGivesAWarning) {
   Cloud cloud;
   addBox(cloud, {0, 0, 0}, {0.5f, 0.5f, 0.5f}, 0.1f);

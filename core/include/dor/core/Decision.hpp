@@ -21,8 +21,9 @@ struct ClusterEvidence {
   Eigen::Vector2f shift = Eigen::Vector2f::Zero();  // m, horizontal, against the static background
   double registered_shift = 0;                      // m, horizontal, as registered: background included
   double aligned_share = 0;                         // points the registration aligned, [0, 1]
-  bool mutual = false;       // the partner chose this cluster too (then reverse_error is known)
+  bool mutual = false;       // the partner chose this cluster too (then the reverse_ values are known)
   double reverse_error = 0;  // m, |forward + backward translation|: 0 when both agree
+  double reverse_aligned_share = 0;  // the partner's points its registration back aligned, [0, 1]
   Eigen::Vector2f face_normal = Eigen::Vector2f::Zero();  // of a thin cluster (a face), else zero
   // The observed points its registered translation leaves behind, and of those the vacated; the
   // same for its partner's points, where it arrived, when the two chose each other.

@@ -19,13 +19,15 @@ struct GrowthFrame {
   const Indices& ground;
   const std::vector<Eigen::Vector4f>& planes;  // of the ground, in this cloud's coordinates
   const Indices& finite;
+  const std::vector<ScanResolution>& resolution;  // per sensor
 };
 
 // A removed object goes whole. The kept clusters in its shadow as seen from the sensor go with
 // it (a car's roof set back from its rear face, a truck's underside: growth.shadow_depth and
-// shadow_above), then the ground points standing growth.object_min_height above the plane in its
-// footprint (wheels) and the noise points beside it (within `tolerance`) or in its shadow.
-// Works on clusters[first, end) of one frame; their labels in `out` follow.
+// shadow_above) unless their own registration holds them in place (a parked car behind a
+// passing truck; a slice of one or two scan lines cannot tell), then the ground points standing
+// growth.object_min_height above the plane in its footprint (wheels) and the noise points beside it (within
+// `tolerance`) or in its shadow. Works on clusters[first, end) of one frame; their labels in `out` follow.
 void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, const GrowthFrame& frame,
                          FrameLabels& out, float tolerance, const GrowthParams& params);
 

@@ -15,6 +15,7 @@ struct OutlierParams {
   double stddev_mul = 3.0;  // points beyond mean + mul * stddev are noise, [0.1, 20]
 };
 
+// The ground: the largest plane whose points lie mostly below every sensor (see removeGround).
 struct GroundParams {
   bool enabled = true;
   double distance_threshold = 0.20;  // m, inlier distance to the plane, [0.01, 2]
@@ -26,9 +27,9 @@ struct GroundParams {
 };
 
 struct ClusterParams {
-  double tolerance = 0.5;  // m, neighbour distance within a cluster, [0.01, 10]
-  int min_size = 10;       // points, smaller clusters are noise, [1, 1e7]
-  int max_size = 50000;    // points, [1, 1e7]; must be >= min_size
+  double tolerance = 0.5;   // m, neighbour distance within a cluster, [0.01, 10]
+  int min_size = 10;        // points, smaller clusters are noise, [1, 1e7]
+  int max_size = 10000000;  // points, [1, 1e7]; must be >= min_size (a truck alongside has 50,000)
   // m, [0, 10], below `tolerance`; 0: off. A cluster is also cut at this finer distance, and
   // judged in those parts where they disagree clearly (a car passing 0.3 m from a wall or a
   // parked car is one cluster at `tolerance`). Used with the visibility mode only.
@@ -111,9 +112,10 @@ struct MotionParams {
 
 // A removed cluster takes along the ground points inside its footprint that stand this high above
 // the plane (wheels, underside) and the noise points within the cluster tolerance. It also takes
-// the kept clusters hidden in its shadow: seen from the sensor within its azimuths, at most
-// `shadow_depth` behind its farthest point and `shadow_above` over its top (the roof or the far
-// end of a car whose near face was removed, a truck's underside).
+// the kept clusters hidden in its shadow that their own registration does not hold in place:
+// seen from the sensor within its azimuths, at most `shadow_depth` behind its farthest point and
+// `shadow_above` over its top (the roof or the far end of a car whose near face was removed, a
+// truck's underside).
 struct GrowthParams {
   bool enabled = true;
   double object_min_height = 0.04;  // m, [0, 2]

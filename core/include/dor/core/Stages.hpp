@@ -26,9 +26,11 @@ struct GroundResult {
   std::vector<Eigen::Vector4f> planes;  // ax + by + cz + d = 0, one per removed plane
   std::vector<std::string> warnings;
 };
-// `up` is the sensor's up axis in the cloud's coordinates.
+// `up` is the sensor's up axis in the cloud's coordinates; a plane is the ground only when it
+// lies below each of `sensorOrigins` (in the cloud's coordinates) by more than its inlier distance.
 GroundResult removeGround(const Cloud& cloud, const Indices& indices, const GroundParams& params,
-                          const Eigen::Vector3f& up = Eigen::Vector3f::UnitZ());
+                          const Eigen::Vector3f& up = Eigen::Vector3f::UnitZ(),
+                          const std::vector<Eigen::Vector3f>& sensorOrigins = {Eigen::Vector3f::Zero()});
 
 std::vector<Indices> extractClusters(const Cloud& cloud, const Indices& indices, const ClusterParams& params);
 

@@ -50,6 +50,15 @@ struct ClusterTrack {
 std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const ClusteredFrame& other,
                                         double maxShift, const ChangeParams& params);
 
+// First, a cluster chosen by clusters of the other frame, whose own partner did not choose it
+// back, registers onto each of them too and keeps the partner onto which it registers a shift that aligns
+// more of it. Then, for two clusters that chose each other but whose registrations disagree (one slid back to
+// no shift along a face while the other found the motion), one rigid motion explains both: each side's answer
+// is refined on both clusters, and the one that aligns the larger share of the two together, if it beats
+// staying put as registerCluster's shifts must, is kept for both.
+void reconcileTracks(const ClusteredFrame& a, const ClusteredFrame& b, std::vector<ClusterTrack>& aTracks,
+                     std::vector<ClusterTrack>& bTracks, const ChangeParams& params);
+
 // Cluster k of one frame and its partner chose each other.
 bool mutualPartner(const std::vector<ClusterTrack>& self, const std::vector<ClusterTrack>& other,
                    std::size_t k);
