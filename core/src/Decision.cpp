@@ -99,18 +99,23 @@ ClusterDecision decideCluster(const ClusterEvidence& e, const DecisionParams& pa
     // not seen in its own points (aperture): it counts as far as the swept places confirm it.
     motion.name = "motion";
     const double confirmed = std::max(0.0, swept.score());
+    const double floor = std::max({e.min_shift, m.moving_speed * e.gap, 1e-3});
     double observable = e.shift.norm();
+    double ratio = observable / floor;  // of the shift to the smallest measurable one
     std::string note;
     if (!e.face_normal.isZero()) {
       const double across = std::abs(e.shift.dot(e.face_normal));
       const double along =
           std::sqrt(std::max(0.0, static_cast<double>(e.shift.squaredNorm()) - across * across));
+      const double floorAlong =
+          e.min_shift_along > 0 ? std::max({e.min_shift_along, m.moving_speed * e.gap, 1e-3}) : floor;
       observable = std::hypot(across, confirmed * along);
+      ratio = std::hypot(across / floor, confirmed * along / floorAlong);
       note = ", a face: " + fixed(100 * across, 0) + " cm across it, " + fixed(100 * along, 0) +
              " cm along it counted x" + fixed(confirmed, 2);
+      if (floorAlong != floor) note += " against " + fixed(100 * floorAlong, 0) + " cm";
     }
-    const double floor = std::max({e.min_shift, m.moving_speed * e.gap, 1e-3});
-    motion.vote = clamp1(std::log2(std::max(observable, 1e-6) / floor));
+    motion.vote = clamp1(std::log2(std::max(ratio, 1e-6)));
     // Registered the other way, a real motion comes out reversed; a fit to noise does not.
     const double reverse = e.reverse_error / std::max(static_cast<double>(e.shift.norm()), floor);
     const double consistent = e.mutual ? ramp(1 - reverse, 0.0, 0.5) : 0.0;

@@ -47,9 +47,8 @@ class Shadow {
 // lines looks still on a surface moving under it (the lines stay where the beams are).
 bool heldInPlace(const Cluster& c, const GrowthFrame& fs) {
   const auto sensor = static_cast<std::size_t>(fs.sensors.dominant(c.indices));
-  const Eigen::Vector3f d = c.centroid - fs.sensors.origins[sensor];
   const double lineSpacing =
-      d.norm() * fs.resolution[sensor].lineSpacingAt(std::atan2(d.z(), d.head<2>().norm()));
+      fs.resolution[sensor].lineSpacingAt(Eigen::Vector3f(c.centroid - fs.sensors.origins[sensor]));
   if (c.max.z() - c.min.z() < 2 * lineSpacing) return false;
   return std::any_of(c.cues.begin(), c.cues.end(),
                      [](const Cue& cue) { return cue.name == "motion" && cue.score() < 0; });
@@ -64,11 +63,12 @@ void markDynamic(Cluster& c, const Indices& points, FrameLabels& out) {
 
 }  // namespace
 
-void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, const GrowthFrame& fs,
-                         FrameLabels& out, float tolerance, const GrowthParams& params) {
+void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std::size_t last,
+                         const GrowthFrame& fs, FrameLabels& out, float tolerance,
+                         const GrowthParams& params) {
   // Per cluster and sensor, built when first asked for.
   const std::size_t sensors = fs.sensors.count();
-  std::vector<std::optional<Shadow>> shadows((clusters.size() - first) * sensors);
+  std::vector<std::optional<Shadow>> shadows((last - first) * sensors);
   auto shadowOf = [&](std::size_t k, int sensor) -> const Shadow& {
     auto& shadow = shadows[(k - first) * sensors + static_cast<std::size_t>(sensor)];
     if (!shadow)
@@ -81,9 +81,9 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
         .contains(fs.cloud[static_cast<std::size_t>(i)].getVector3fMap());
   };
   std::vector<std::size_t> owners;
-  for (std::size_t k = first; k < clusters.size(); ++k)
+  for (std::size_t k = first; k < last; ++k)
     if (clusters[k].dynamic) owners.push_back(k);
-  for (std::size_t k = first; k < clusters.size(); ++k) {
+  for (std::size_t k = first; k < last; ++k) {
     Cluster& c = clusters[k];
     if (c.dynamic) continue;
     for (std::size_t owner : owners) {
@@ -111,7 +111,7 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
   const float minHeight = static_cast<float>(params.object_min_height);
   const auto noise = static_cast<std::uint8_t>(PointLabel::Noise);
   const auto ground = static_cast<std::uint8_t>(PointLabel::Ground);
-  for (std::size_t k = first; k < clusters.size(); ++k) {
+  for (std::size_t k = first; k < last; ++k) {
     Cluster& c = clusters[k];
     if (!c.dynamic) continue;
     const Indices& core = c.indices;
@@ -149,6 +149,39 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, cons
     c.taken_along.insert(c.taken_along.end(), taken.begin(), taken.end());
     if (!taken.empty())
       c.reason += "; " + std::to_string(taken.size()) + " ground or stray points taken along";
+  }
+}
+
+void removeWhereMoversWere(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b,
+                           const DecisionParams& params) {
+  auto cueOf = [](const Cluster& c, const char* name) {
+    const auto cue = std::find_if(c.cues.begin(), c.cues.end(), [&](const Cue& q) { return q.name == name; });
+    return cue == c.cues.end() ? nullptr : &*cue;
+  };
+  std::vector<int> movers;  // decided before any match is changed
+  for (const Cluster& c : clusters) {
+    const Cue* motion = cueOf(c, "motion");
+    if (c.dynamic && !c.ambiguous && c.part_of < 0 && c.match >= 0 && motion && motion->vote > 0 &&
+        c.aligned_share >= params.motion.min_aligned_share)
+      movers.push_back(c.id);
+  }
+  for (int id : movers) {
+    const Cluster& mover = clusters[static_cast<std::size_t>(id)];
+    Cluster& match = clusters[static_cast<std::size_t>(mover.match)];
+    if (match.dynamic) continue;
+    // It was tracked too, and neither did the other frame see its points stay nor does its own
+    // registration hold it in place.
+    const Cue* own = cueOf(match, "motion");
+    const Cue* vacated = cueOf(match, "vacated");
+    if (!own || own->score() < -params.ambiguity || (vacated && vacated->score() < -params.ambiguity))
+      continue;
+    match.dynamic = true;
+    match.rule = "where a mover of the other frame is";
+    match.reason = "removed: where cluster " + std::to_string(mover.id) +
+                   " of the other frame, removed as moving, registered onto it (" +
+                   std::to_string(static_cast<int>(std::lround(100 * mover.aligned_share))) +
+                   "% aligned); its own evidence: " + match.reason;
+    markDynamic(match, match.indices, match.frame == 0 ? a : b);
   }
 }
 

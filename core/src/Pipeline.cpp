@@ -161,6 +161,8 @@ int firstChangedStage(const PipelineParams& before, const PipelineParams& after)
   if (a["outliers"] != b["outliers"]) return 1;
   if (a["ground"] != b["ground"]) return 2;
   if (a["cluster"] != b["cluster"]) return 3;
+  for (const char* key : {"image_azimuth_deg", "image_elevation_deg"})  // the clusters' scan lines
+    if (a["change"]["visibility"][key] != b["change"]["visibility"][key]) return 3;
   if (a["change"] != b["change"]) return 4;
   if (a != b) return 5;
   return static_cast<int>(IncrementalPipeline::kStages.size());
@@ -302,11 +304,14 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   const ScanResolution& resolution = fs.resolution[sensor];
   const Eigen::Vector3f d = c.centroid - fs.judgedSensors.origins[sensor];
   const double range = d.norm();
-  const double lineSpacing = range * resolution.lineSpacingAt(std::atan2(d.z(), d.head<2>().norm()));
+  const double lineSpacing = resolution.lineSpacingAt(d);
   const double sampleSpacing =
       std::max(range * resolution.azimuth_rad, c.max.z() - c.min.z() < 2 * lineSpacing ? lineSpacing : 0.0);
   e.min_shift = std::max({params.decision.motion.noise_factor * background.spread, sampleSpacing,
                           2 * static_cast<double>(background.shift.norm())});
+  e.min_shift_along =
+      std::max({params.decision.motion.noise_factor * background.spread, range * resolution.azimuth_rad,
+                2 * static_cast<double>(background.shift.norm())});
   return e;
 }
 
@@ -437,9 +442,27 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     ClusterParams finer = params.cluster;
     finer.tolerance = params.cluster.split_tolerance;
     forBoth([&](FrameStages& f, const Frame&, const Eigen::Matrix4d&) {
-      f.clusters = inCanonicalOrder(extractClustersFast(*f.cloud, f.ground.rest, params.cluster));
-      f.parts = finer.tolerance > 0 ? inCanonicalOrder(extractClustersFast(*f.cloud, f.ground.rest, finer))
-                                    : std::vector<Indices>{};
+      std::vector<ScanResolution> resolutions;
+      for (const ScanResolution& estimate : f.estimated)
+        resolutions.push_back(resolutionFor(estimate, params.change.visibility));
+      // Connected at the tolerance, and across the lines of a scan sparser than it (one cluster
+      // per object, not one per line); the paper's mode keeps the plain Euclidean clusters.
+      auto clustersAt = [&](const ClusterParams& cluster, bool acrossLines) {
+        if (!acrossLines) return inCanonicalOrder(extractClustersFast(*f.cloud, f.ground.rest, cluster));
+        ClusterParams pieces = cluster;
+        pieces.min_size = 1;
+        pieces.max_size = std::max(cluster.max_size, static_cast<int>(f.ground.rest.size()));
+        std::vector<Indices> clusters;
+        for (Indices& c : joinAcrossScanLines(*f.cloud, extractClustersFast(*f.cloud, f.ground.rest, pieces),
+                                              f.sensors, resolutions, cluster.tolerance))
+          if (c.size() >= static_cast<std::size_t>(cluster.min_size) &&
+              c.size() <= static_cast<std::size_t>(cluster.max_size))
+            clusters.push_back(std::move(c));
+        return inCanonicalOrder(std::move(clusters));
+      };
+      const bool visibility = params.change.visibility.enabled;
+      f.clusters = clustersAt(params.cluster, visibility);
+      f.parts = finer.tolerance > 0 ? clustersAt(finer, visibility) : std::vector<Indices>{};
     });
     s.stats[3].points_a = A.clusters.size();
     s.stats[3].points_b = B.clusters.size();
@@ -602,14 +625,16 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         if (params.change.visibility.enabled && partsOf[k].size() >= 2)
           for (std::size_t part : partsOf[k]) split.push_back(judge(f, parts, otherParts, part));
         // Cut where its parts clearly disagree: a mover touching a wall, a hedge or a parked car.
-        // A part is cut out as a mover only when tracked as moving and seen gone from where it
-        // was (its swept or vacated points); another stays behind as static when larger than a
-        // vehicle, or when its own registration found no motion and the mover's motion does not
-        // carry it: the rest of a vehicle slides along itself with it (a truck's side, seen
-        // apart, looks still).
+        // A part is cut out as a mover only when its registration found it moved (the motion cue
+        // votes so, however little it is trusted: a slice's partner in the other frame may be
+        // another slice) and it is seen gone from where it was (its swept or vacated points);
+        // another stays behind as static when larger than a vehicle, or when its own registration
+        // found no motion and the mover's motion does not carry it: the rest of a vehicle slides
+        // along itself with it (a truck's side, seen apart, looks still).
         auto tracksAsMoving = [&](const Judged& j) {
           const auto votesMoving = [](const Cue& cue) { return cue.score() > 0; };
-          return j.cluster.dynamic && !j.cluster.ambiguous && hasCue(j.cluster, "motion", votesMoving) &&
+          return j.cluster.dynamic && !j.cluster.ambiguous &&
+                 hasCue(j.cluster, "motion", [](const Cue& cue) { return cue.vote > 0; }) &&
                  (hasCue(j.cluster, "swept", votesMoving) || hasCue(j.cluster, "vacated", votesMoving));
         };
         auto staysBehind = [&](const Judged& j, const Judged& mover) {
@@ -647,6 +672,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     }
     int nextId = 0;
     std::vector<int> partnerPoints;  // per cluster of the result
+    std::size_t firstOfB = 0;
     for (int f = 0; f < 2; ++f) {
       const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
       FrameLabels& out = f == 0 ? result.a : result.b;
@@ -655,7 +681,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       out.cluster.assign(n, -1);
       for (int i : fs.ground.ground)
         out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Ground);
-      const std::size_t firstCluster = result.clusters.size();
+      if (f == 1) firstOfB = result.clusters.size();
       for (Judged& j : judged[static_cast<std::size_t>(f)]) {
         Cluster& c = j.cluster;
         c.id = nextId++;
@@ -668,11 +694,6 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         partnerPoints.push_back(j.partnerPoint);
         result.clusters.push_back(std::move(c));
       }
-      if (params.decision.growth.enabled)
-        growDynamicClusters(
-            result.clusters, firstCluster,
-            {*fs.judged, fs.judgedSensors, fs.ground.ground, fs.judgedPlanes, fs.finite, fs.resolution}, out,
-            static_cast<float>(params.cluster.tolerance), params.decision.growth);
     }
     // Tracked onto: the result's cluster that holds the partner's first point.
     for (std::size_t k = 0; k < result.clusters.size(); ++k) {
@@ -680,6 +701,16 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       const FrameLabels& other = result.clusters[k].frame == 0 ? result.b : result.a;
       result.clusters[k].match = other.cluster[static_cast<std::size_t>(partnerPoints[k])];
     }
+    removeWhereMoversWere(result.clusters, result.a, result.b, params.decision);
+    if (params.decision.growth.enabled)
+      for (int f = 0; f < 2; ++f) {
+        const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
+        growDynamicClusters(
+            result.clusters, f == 0 ? 0 : firstOfB, f == 0 ? firstOfB : result.clusters.size(),
+            {*fs.judged, fs.judgedSensors, fs.ground.ground, fs.judgedPlanes, fs.finite, fs.resolution},
+            f == 0 ? result.a : result.b, static_cast<float>(params.cluster.tolerance),
+            params.decision.growth);
+      }
   });
   s.stats[5].name = kStages[5];
   s.stats[5].ms = decisionMs;

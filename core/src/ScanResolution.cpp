@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 
 namespace dor {
 namespace {
@@ -126,6 +127,88 @@ ScanResolution resolutionFor(const ScanResolution& estimate, const VisibilityPar
     r.source = "parameters";
   }
   return r;
+}
+
+std::vector<Indices> joinAcrossScanLines(const Cloud& cloud, const std::vector<Indices>& pieces,
+                                         const FrameSensors& sensors,
+                                         const std::vector<ScanResolution>& resolutions, double gap) {
+  // Every point's place in its sensor's scan, as one sortable key: sensor, line, column.
+  constexpr int kLineOffset = 1 << 15;
+  auto keyOf = [](int sensor, int line, int col) {
+    return (static_cast<std::uint64_t>(sensor) << 48) |
+           (static_cast<std::uint64_t>(line + kLineOffset) << 24) | static_cast<std::uint64_t>(col);
+  };
+  std::vector<int> columns(resolutions.size());
+  for (std::size_t k = 0; k < resolutions.size(); ++k)
+    columns[k] = static_cast<int>(std::ceil(2 * M_PI / resolutions[k].azimuth_rad));
+  std::vector<std::pair<std::uint64_t, int>> placed;  // key, point
+  std::vector<int> pieceOf(cloud.size(), -1);
+  for (std::size_t k = 0; k < pieces.size(); ++k)
+    for (int i : pieces[k]) {
+      pieceOf[static_cast<std::size_t>(i)] = static_cast<int>(k);
+      const int sensor = sensors.sensorOf(i);
+      const ScanResolution& r = resolutions[static_cast<std::size_t>(sensor)];
+      const Eigen::Vector3f d = cloud[static_cast<std::size_t>(i)].getVector3fMap() - sensors.originOf(i);
+      const double horizontal = std::hypot(d.x(), d.y());
+      if (!(horizontal > 0)) continue;
+      const double elevation = std::atan2(static_cast<double>(d.z()), horizontal);
+      int line;
+      if (r.beams.size() >= 2) {
+        const auto above = std::lower_bound(r.beams.begin(), r.beams.end(), elevation);
+        line = static_cast<int>(above - r.beams.begin());
+        if (above == r.beams.end() ||
+            (above != r.beams.begin() && elevation - *(above - 1) < *above - elevation))
+          --line;
+      } else {
+        line = static_cast<int>(std::lround(elevation / r.elevation_rad));
+      }
+      const int cols = columns[static_cast<std::size_t>(sensor)];
+      const int col =
+          std::clamp(static_cast<int>((std::atan2(d.y(), d.x()) + M_PI) / r.azimuth_rad), 0, cols - 1);
+      placed.push_back({keyOf(sensor, line, col), i});
+    }
+  std::sort(placed.begin(), placed.end());
+
+  std::vector<int> root(pieces.size());
+  std::iota(root.begin(), root.end(), 0);
+  auto find = [&](int k) {
+    while (root[static_cast<std::size_t>(k)] != k)
+      k = root[static_cast<std::size_t>(k)] =
+          root[static_cast<std::size_t>(root[static_cast<std::size_t>(k)])];
+    return k;
+  };
+  const auto gap2 = static_cast<float>(gap * gap);
+  for (const auto& [key, i] : placed) {
+    const int sensor = static_cast<int>(key >> 48);
+    const int line = static_cast<int>((key >> 24) & 0xFFFFFF) - kLineOffset;
+    const int col = static_cast<int>(key & 0xFFFFFF);
+    const int cols = columns[static_cast<std::size_t>(sensor)];
+    const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+    const ScanResolution& r = resolutions[static_cast<std::size_t>(sensor)];
+    const double reach =
+        std::max(gap, 1.5 * r.elevation_rad * (p - sensors.origins[static_cast<std::size_t>(sensor)]).norm());
+    const auto reach2 = static_cast<float>(reach * reach);
+    for (int dc = -1; dc <= 1; ++dc) {
+      const std::uint64_t next = keyOf(sensor, line + 1, (col + dc + cols) % cols);
+      for (auto at = std::lower_bound(placed.begin(), placed.end(), std::make_pair(next, -1));
+           at != placed.end() && at->first == next; ++at) {
+        const Eigen::Vector3f q = cloud[static_cast<std::size_t>(at->second)].getVector3fMap();
+        if ((q - p).head<2>().squaredNorm() >= gap2 || (q - p).squaredNorm() >= reach2) continue;
+        const int a = find(pieceOf[static_cast<std::size_t>(i)]),
+                  b = find(pieceOf[static_cast<std::size_t>(at->second)]);
+        if (a != b) root[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+      }
+    }
+  }
+  std::vector<Indices> joined(pieces.size());
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    Indices& into = joined[static_cast<std::size_t>(find(static_cast<int>(k)))];
+    into.insert(into.end(), pieces[k].begin(), pieces[k].end());
+  }
+  joined.erase(std::remove_if(joined.begin(), joined.end(), [](const Indices& c) { return c.empty(); }),
+               joined.end());
+  for (Indices& c : joined) std::sort(c.begin(), c.end());
+  return joined;
 }
 
 }  // namespace dor

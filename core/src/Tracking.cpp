@@ -51,10 +51,9 @@ Shape shapeOf(const Cloud& cloud, const Indices& members, const TrackingParams& 
 float inlierDistanceOf(const ClusteredFrame& frame, const Indices& members, const Eigen::Vector3f& centroid,
                        const TrackingParams& params) {
   const auto sensor = static_cast<std::size_t>(frame.sensors.dominant(members));
-  const Eigen::Vector3f d = centroid - frame.sensors.origins[sensor];
-  const double elevation = std::atan2(d.z(), d.head<2>().norm());
-  return static_cast<float>(
-      std::max(params.min_inlier_distance, d.norm() * frame.resolutions[sensor].lineSpacingAt(elevation)));
+  return static_cast<float>(std::max(
+      params.min_inlier_distance,
+      frame.resolutions[sensor].lineSpacingAt(Eigen::Vector3f(centroid - frame.sensors.origins[sensor]))));
 }
 
 }  // namespace

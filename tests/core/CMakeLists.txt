@@ -10,6 +10,7 @@ add_executable(dor_core_tests
   SceneAccuracyTest.cpp
   FastStagesTest.cpp
   DecisionTest.cpp
+  GrowthTest.cpp
   ScanResolutionTest.cpp
   SequenceCleanerTest.cpp
   VoxelMapTest.cpp

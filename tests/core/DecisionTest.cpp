@@ -164,6 +164,25 @@ TEST(Decision, AFacesMotionAlongItselfCountsAsItsSweptPlacesConfirmIt) {
   EXPECT_TRUE(decideCluster(e, {}).dynamic);
 }
 
+// A slice one scan line tall of a car crossing 20 m ahead of a 16-beam sensor: its smallest
+// measurable shift is the line spacing (0.7 m) across it, but along it the column spacing.
+TEST(Decision, ASlicesMotionAlongItselfIsMeasuredAgainstTheSamplingAlongIt) {
+  ClusterEvidence e = leadingCar();
+  e.face_normal = {0, 1};
+  e.shift = {0.89f, 0.f};
+  e.registered_shift = 0.89;
+  e.vacated = 34;        // 12 %
+  e.swept_observed = 9;  // 16 of the 17 places it left or came to seen empty
+  e.swept_vacated = e.arrival_observed = e.arrival_vacated = 8;
+  e.min_shift = 0.71;
+  const auto acrossFloor = decideCluster(e, {});
+  EXPECT_FALSE(acrossFloor.dynamic) << acrossFloor.reason;
+  e.min_shift_along = 0.08;
+  const auto alongFloor = decideCluster(e, {});
+  EXPECT_TRUE(alongFloor.dynamic) << alongFloor.reason;
+  EXPECT_TRUE(says(alongFloor, "counted x0.63 against 8 cm")) << alongFloor.reason;
+}
+
 TEST(Decision, AnErringTransformWeakensTheEvidenceTakenThroughIt) {
   ClusterEvidence e = untracked(150);
   e.transform_error = 0.25;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "dor/core/FastStages.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/ScanResolution.hpp"
 #include "dor/core/Stages.hpp"
@@ -67,4 +68,43 @@ TEST(ScanResolution, KittisHdl64eThroughItsBlurredBeams) {
   EXPECT_NEAR(r.azimuth_rad / kDeg, 0.176, 0.01);
   EXPECT_NEAR(r.elevation_rad / kDeg, 0.39, 0.04);
   EXPECT_TRUE(r.beams.empty());  // the lasers' offsets blur each beam over tenths of a degree
+}
+
+namespace {
+
+// A vertical face 15 m ahead as a 16-beam sensor sees it: lines 2 deg (0.52 m) apart, columns
+// 0.2 deg apart, from `y0` over `width` m.
+void addFace(Cloud& cloud, float y0, float width) {
+  for (int line = -4; line <= 0; ++line)
+    for (float y = y0; y <= y0 + width; y += 15 * 0.2f * static_cast<float>(kDeg)) {
+      Point p;
+      p.x = 15;
+      p.y = y;
+      p.z = 15 * std::tan(static_cast<float>(2 * line * kDeg));
+      cloud.push_back(p);
+    }
+}
+
+}  // namespace
+
+TEST(ScanResolution, TheLinesOfASparseScanJoinIntoOneSurfaceAndObjectsSideBySideStayApart) {
+  Cloud cloud;
+  addFace(cloud, 0, 1.5f);     // a car's side
+  addFace(cloud, 1.8f, 2.0f);  // a parked car 0.3 m beyond it
+  ScanResolution r;
+  r.elevation_rad = 2 * kDeg;
+  r.azimuth_rad = 0.2 * kDeg;
+  for (int line = -7; line <= 7; ++line) r.beams.push_back(2 * line * kDeg);
+  ClusterParams pieces;
+  pieces.tolerance = 0.2;
+  pieces.min_size = 1;
+  const auto lines = extractClustersFast(cloud, finiteIndices(cloud), pieces);
+  EXPECT_EQ(lines.size(), 10u);  // one per line and object
+  const auto joined = joinAcrossScanLines(cloud, lines, FrameSensors{}, {r}, 0.2);
+  ASSERT_EQ(joined.size(), 2u);
+  for (const Indices& object : joined) {
+    const float y = cloud[static_cast<std::size_t>(object.front())].y;
+    for (int i : object) EXPECT_EQ(cloud[static_cast<std::size_t>(i)].y < 1.65f, y < 1.65f);
+  }
+  EXPECT_EQ(joined[0].size() + joined[1].size(), cloud.size());
 }

@@ -34,6 +34,9 @@ struct ClusterEvidence {
   // m, the smallest shift measurable here: the sampling at the cluster's range, the registration
   // noise of the scene, the background's apparent shift (see Pipeline.cpp).
   double min_shift = 0;
+  // m, the same along a face, without the line spacing: a slice's place on the object moves
+  // across the face with the viewpoint, not along it. 0: min_shift.
+  double min_shift_along = 0;
   // m, the static background's apparent shift: an error of the B-to-A transform, through which
   // the vacated evidence was taken.
   double transform_error = 0;

@@ -1,0 +1,82 @@
+// The rules that remove a kept cluster for what another one showed, on hand-made clusters.
+#include <gtest/gtest.h>
+
+#include "dor/core/Growth.hpp"
+
+using namespace dor;
+
+namespace {
+
+Cue cue(const std::string& name, double vote, double weight) {
+  Cue c;
+  c.name = name;
+  c.vote = vote;
+  c.weight = weight;
+  return c;
+}
+
+// A car following the ego, in both frames. In B the place in front of it, where A saw it, is
+// seen empty, and its registration onto A's cluster found the motion; in A the places it left are
+// hidden behind it in B (nothing vacated, nothing seen), and its own registration is not trusted.
+struct Follower {
+  std::vector<Cluster> clusters;
+  FrameLabels a, b;
+  Follower() {
+    Cluster inA;
+    inA.id = 0;
+    inA.frame = 0;
+    inA.indices = {0, 1, 2};
+    inA.match = 1;
+    inA.cues = {cue("vacated", -1, 0), cue("motion", 1, 0), cue("swept", -0.66, 0.96)};
+    inA.reason = "kept: evidence -0.63";
+    Cluster inB;
+    inB.id = 1;
+    inB.frame = 1;
+    inB.indices = {0, 1, 2, 3};
+    inB.match = 0;
+    inB.dynamic = true;
+    inB.aligned_share = 1.0;
+    inB.cues = {cue("vacated", 1, 1), cue("motion", 1, 0), cue("swept", 1, 0.98)};
+    clusters = {inA, inB};
+    a.labels.assign(3, static_cast<std::uint8_t>(PointLabel::Static));
+    a.cluster.assign(3, 0);
+    b.labels.assign(4, static_cast<std::uint8_t>(PointLabel::Dynamic));
+    b.cluster.assign(4, 1);
+  }
+};
+
+}  // namespace
+
+TEST(Growth, WhereAMoverOfTheOtherFrameRegisteredGoesTooAndSaysSo) {
+  Follower f;
+  removeWhereMoversWere(f.clusters, f.a, f.b, {});
+  EXPECT_TRUE(f.clusters[0].dynamic);
+  EXPECT_NE(f.clusters[0].reason.find("where cluster 1 of the other frame, removed as moving"),
+            std::string::npos)
+      << f.clusters[0].reason;
+  EXPECT_NE(f.clusters[0].reason.find("kept: evidence -0.63"), std::string::npos);  // its own evidence too
+  for (std::uint8_t label : f.a.labels) EXPECT_EQ(label, static_cast<std::uint8_t>(PointLabel::Dynamic));
+}
+
+TEST(Growth, NotWhereTheOtherFrameSawItStayOrItsOwnRegistrationHoldsIt) {
+  Follower seen;
+  seen.clusters[0].cues[0] = cue("vacated", -1, 1);  // B saw its points in place
+  removeWhereMoversWere(seen.clusters, seen.a, seen.b, {});
+  EXPECT_FALSE(seen.clusters[0].dynamic);
+
+  Follower held;
+  held.clusters[0].cues[1] = cue("motion", -1, 1);  // registered in place
+  removeWhereMoversWere(held.clusters, held.a, held.b, {});
+  EXPECT_FALSE(held.clusters[0].dynamic);
+
+  Follower untracked;
+  untracked.clusters[0].cues.erase(untracked.clusters[0].cues.begin() + 1);  // a facade: not tracked
+  removeWhereMoversWere(untracked.clusters, untracked.a, untracked.b, {});
+  EXPECT_FALSE(untracked.clusters[0].dynamic);
+
+  Follower loose;
+  loose.clusters[1].aligned_share = 0.6;  // the mover's registration aligned too little
+  removeWhereMoversWere(loose.clusters, loose.a, loose.b, {});
+  EXPECT_FALSE(loose.clusters[0].dynamic);
+  for (std::uint8_t label : loose.a.labels) EXPECT_EQ(label, static_cast<std::uint8_t>(PointLabel::Static));
+}
