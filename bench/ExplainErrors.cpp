@@ -3,8 +3,11 @@
 //   dor_explain SEQ_DIR I J        a KITTI-style sequence with labels/ for scan I
 //   dor_explain --demo SEED GAP [curve] [beams=N] [KEY=VALUE...]   the generated street (straight or
 //     curved), frames 0 and 1
-//   dor_explain --scenario SENSOR CASE SEED GAP [KEY=VALUE...]   a cell of `dor matrix`
+//   dor_explain --scenario SENSOR CASE SEED GAP [noise=LEVEL] [KEY=VALUE...]   a run of `dor matrix`,
+//     with the transform error the matrix draws for it at that pose noise level
 // Clusters of both frames are shown where frame B has labels.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -16,6 +19,8 @@
 #include "dor/core/Params.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/PointCloudIO.hpp"
+#include "dor/sim/Matrix.hpp"
+#include "dor/sim/Random.hpp"
 #include "dor/sim/Scenarios.hpp"
 #include "dor/sim/SensorProfile.hpp"
 #include "dor/sim/Sequence.hpp"
@@ -25,7 +30,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr,
                  "usage: dor_explain SEQ_DIR I J | --demo SEED GAP [curve] [beams=N] [KEY=VALUE...] | "
                  "--scenario SENSOR CASE SEED GAP "
-                 "[KEY=VALUE...]\n");
+                 "[noise=LEVEL] [KEY=VALUE...]\n");
     return 2;
   }
   dor::FramePair pair;
@@ -45,7 +50,25 @@ int main(int argc, char** argv) {
     for (int k = 6; k < argc; ++k) {
       const std::string set = argv[k];
       const auto eq = set.find('=');
-      dor::setParam(params, set.substr(0, eq), std::stod(set.substr(eq + 1)));
+      if (set.substr(0, eq) != "noise") {
+        dor::setParam(params, set.substr(0, eq), std::stod(set.substr(eq + 1)));
+        continue;
+      }
+      // The transform error `dor matrix` draws for this cell (its default gaps and noise levels).
+      const auto& levels = dor::sim::poseNoiseLevels();
+      const auto level = std::find_if(levels.begin(), levels.end(), [&](const dor::sim::PoseNoise& n) {
+        return n.name == set.substr(eq + 1);
+      });
+      if (level == levels.end()) throw std::invalid_argument("unknown pose noise " + set.substr(eq + 1));
+      const std::vector<double> gaps = {0.1, 0.3, 0.5};
+      const auto gapIndex = static_cast<std::uint64_t>(
+          std::min_element(gaps.begin(), gaps.end(),
+                           [&](double x, double y) { return std::abs(x - gap) < std::abs(y - gap); }) -
+          gaps.begin());
+      const std::uint64_t key =
+          dor::sim::hashKeys(std::stoul(argv[4]), dor::sim::hashName(std::string(argv[2]) + "|" + argv[3]),
+                             static_cast<std::uint64_t>(level - levels.begin()), gapIndex);
+      pair.b_to_a = dor::sim::perturbTransform(pair.b_to_a, *level, key);
     }
   } else if (std::string(argv[1]) == "--demo") {
     dor::sim::SceneConfig config;
