@@ -307,11 +307,10 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   const double lineSpacing = resolution.lineSpacingAt(d);
   const double sampleSpacing =
       std::max(range * resolution.azimuth_rad, c.max.z() - c.min.z() < 2 * lineSpacing ? lineSpacing : 0.0);
-  e.min_shift = std::max({params.decision.motion.noise_factor * background.spread, sampleSpacing,
-                          2 * static_cast<double>(background.shift.norm())});
-  e.min_shift_along =
-      std::max({params.decision.motion.noise_factor * background.spread, range * resolution.azimuth_rad,
-                2 * static_cast<double>(background.shift.norm())});
+  const double noise = std::max(params.decision.motion.noise_factor * background.spread,
+                                2 * static_cast<double>(background.shift.norm()));
+  e.min_shift = std::max(noise, sampleSpacing);
+  e.min_shift_along = std::max(noise, range * resolution.azimuth_rad);
   return e;
 }
 
@@ -442,9 +441,11 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     ClusterParams finer = params.cluster;
     finer.tolerance = params.cluster.split_tolerance;
     forBoth([&](FrameStages& f, const Frame&, const Eigen::Matrix4d&) {
-      std::vector<ScanResolution> resolutions;
+      // The sampling every later stage judges the frame with (the change stage too: a change of
+      // the image parameters starts from here).
+      f.resolution.clear();
       for (const ScanResolution& estimate : f.estimated)
-        resolutions.push_back(resolutionFor(estimate, params.change.visibility));
+        f.resolution.push_back(resolutionFor(estimate, params.change.visibility));
       // Connected at the tolerance, and across the lines of a scan sparser than it (one cluster
       // per object, not one per line); the paper's mode keeps the plain Euclidean clusters.
       auto clustersAt = [&](const ClusterParams& cluster, bool acrossLines) {
@@ -454,7 +455,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         pieces.max_size = std::max(cluster.max_size, static_cast<int>(f.ground.rest.size()));
         std::vector<Indices> clusters;
         for (Indices& c : joinAcrossScanLines(*f.cloud, extractClustersFast(*f.cloud, f.ground.rest, pieces),
-                                              f.sensors, resolutions, cluster.tolerance))
+                                              f.sensors, f.resolution, cluster.tolerance))
           if (c.size() >= static_cast<std::size_t>(cluster.min_size) &&
               c.size() <= static_cast<std::size_t>(cluster.max_size))
             clusters.push_back(std::move(c));
@@ -473,9 +474,6 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   auto judgeChanges = [&](const ChangeParams& c) {
     const double maxShift = c.tracking.max_speed * gapSeconds(pair, c);
     for (auto* f : {&A, &B}) {
-      f->resolution.clear();
-      for (const ScanResolution& estimate : f->estimated)
-        f->resolution.push_back(resolutionFor(estimate, c.visibility));
       f->judged = f->cloud;
       f->judgedSensors = f->sensors;
       f->judgedPlanes = f->ground.planes;
