@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "dor/core/Evaluation.hpp"
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   std::vector<std::uint32_t> truth, truthB;
   std::map<std::uint32_t, std::string> names;  // by instance, for generated scenes
   dor::PipelineParams params;
+  std::optional<Eigen::Matrix4d> trueBToA;  // where the scene knows it: the transform without noise
   if (std::string(argv[1]) == "--scenario" && argc >= 6) {
     const double gap = std::stod(argv[5]);
     const auto seq = dor::sim::generateScenario(argv[3], static_cast<std::uint32_t>(std::stoul(argv[4])),
@@ -44,6 +46,7 @@ int main(int argc, char** argv) {
     pair.a = seq.frames[0].frame;
     pair.b = seq.frames[1].frame;
     pair.b_to_a = seq.transformBToA(0, 1);
+    trueBToA = pair.b_to_a;
     truth = seq.frames[0].labels;
     truthB = seq.frames[1].labels;
     for (const auto& o : seq.objects) names[o.instance] = o.name;
@@ -101,6 +104,20 @@ int main(int argc, char** argv) {
   const auto eval = dor::evaluate(result.a.labels, truth, pair.a.cloud.get());
   std::printf("SA %.2f DA %.2f IoU %.2f objects %d/%d\n", eval.sa, eval.da, eval.iou, eval.objects_correct,
               eval.objects);
+  // The transform's error before and after the change stage's correction, as the offsets it gives
+  // a point on the ground 20 m ahead and 20 m to the left (x, y, z in cm).
+  const auto describeError = [](const char* what, const Eigen::Matrix4d& error) {
+    std::printf("%s:", what);
+    for (const Eigen::Vector4d& p : {Eigen::Vector4d(20, 0, -1.7, 1), Eigen::Vector4d(0, 20, -1.7, 1)}) {
+      const Eigen::Vector3d d = 100 * (error * p - p).head<3>();
+      std::printf(" (%.0f, %.0f, %.0f)", d.x(), d.y(), d.z());
+    }
+    std::printf(" cm\n");
+  };
+  if (trueBToA) {
+    describeError("transform error drawn", pair.b_to_a * trueBToA->inverse());
+    describeError("after the correction", result.b_to_a * trueBToA->inverse());
+  }
   // Per cluster: its points that are truly moving and truly static (B's only where B has labels).
   std::map<int, std::pair<int, int>> counts;  // id -> (moving, static)
   for (const auto& c : result.clusters) {

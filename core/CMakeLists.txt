@@ -18,6 +18,7 @@ add_library(dor_core STATIC
   src/SensorRig.cpp
   src/ScanResolution.cpp
   src/Tracking.cpp
+  src/GroundAlignment.cpp
   src/Decision.cpp
   src/Growth.cpp
   src/ScanSequence.cpp

@@ -36,6 +36,7 @@ void visitParams(Params& p, Visitor&& v) {
   v("ground", "enabled", p.ground.enabled, 0, 1, "");
   v("ground", "distance_threshold", p.ground.distance_threshold, 0.01, 2, "m");
   v("ground", "max_iterations", p.ground.max_iterations, 1, 100000, "");
+  v("ground", "seed_cell", p.ground.seed_cell, 0.05, 20, "m");
   v("ground", "max_planes", p.ground.max_planes, 0, 20, "");
   v("ground", "min_plane_points", p.ground.min_plane_points, 3, 1e7, "points");
   v("ground", "horizontal_only", p.ground.horizontal_only, 0, 1, "");
@@ -66,6 +67,7 @@ void visitParams(Params& p, Visitor&& v) {
   v("change.tracking", "min_inlier_distance", p.change.tracking.min_inlier_distance, 0.01, 2, "m");
   v("change.tracking", "max_size_ratio", p.change.tracking.max_size_ratio, 1, 100, "");
   v("change.tracking", "correct_transform", p.change.tracking.correct_transform, 0, 1, "");
+  v("change.tracking", "ground_cell", p.change.tracking.ground_cell, 0.1, 20, "m");
   v("decision.evidence", "vacated_share", p.decision.evidence.vacated_share, 0, 1, "");
   v("decision.evidence", "min_observed_share", p.decision.evidence.min_observed_share, 0, 1, "");
   v("decision.evidence", "min_cluster_points", p.decision.evidence.min_cluster_points, 1, 1e7, "points");

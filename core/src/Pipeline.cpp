@@ -16,6 +16,7 @@
 
 #include "dor/core/Decision.hpp"
 #include "dor/core/FastStages.hpp"
+#include "dor/core/GroundAlignment.hpp"
 #include "dor/core/Growth.hpp"
 #include "dor/core/PointIndex.hpp"
 #include "dor/core/RangeImage.hpp"
@@ -510,29 +511,55 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         reconcileTracks({*A.judged, A.parts, A.judgedSensors, A.resolution},
                         {*B.judged, B.parts, B.judgedSensors, B.resolution}, A.partTracks, B.partTracks, c);
     };
+    // B judged through the B-to-A transform corrected by `correction` (of B's points in A's frame).
+    auto correctB = [&](const Eigen::Matrix4d& correction) {
+      s.correction = correction;
+      const Eigen::Matrix4f f = correction.cast<float>();
+      B.judged = transformCloud(*B.cloud, correction);
+      B.judgedSensors = B.sensors;
+      for (Eigen::Vector3f& origin : B.judgedSensors.origins) origin = (f * origin.homogeneous()).head<3>();
+      B.judgedPlanes.clear();
+      for (const Eigen::Vector4f& plane : B.ground.planes) {
+        const Eigen::Vector3f normal = f.topLeftCorner<3, 3>() * plane.head<3>();
+        B.judgedPlanes.emplace_back(normal.x(), normal.y(), normal.z(),
+                                    plane[3] - normal.dot(f.block<3, 1>(0, 3)));
+      }
+    };
+    s.correction = Eigen::Matrix4d::Identity();
+    // The B-to-A transform was off where the static background moved as a whole: its height and
+    // tilt show on the ground both frames saw, its motion in the ground plane on the tracked
+    // clusters. Judged through the corrected transform, static surfaces are no longer vacated.
+    // (The octree mode is the paper's, taken as it is.)
+    const bool correcting = c.visibility.enabled && c.tracking.correct_transform;
+    // How far a correction moves a point 20 m from A's sensor (a typical range of the tracked
+    // clusters), in the direction where it moves most. One that moves it by more than a tenth of
+    // the match tolerance is applied: static clusters would register that far off, near the
+    // smallest measurable shift.
+    auto reach = [&](const Eigen::Matrix4d& correction) {
+      double most = 0;
+      for (const Eigen::Vector2d& d : {Eigen::Vector2d(20, 0), Eigen::Vector2d(0, 20),
+                                       Eigen::Vector2d(-20, 0), Eigen::Vector2d(0, -20)}) {
+        const Eigen::Vector4d p(A.origin.x() + d.x(), A.origin.y() + d.y(), A.origin.z(), 1);
+        most = std::max(most, (correction * p - p).norm());
+      }
+      return most;
+    };
+    const double tolerance = c.visibility.match_tolerance;
+    if (correcting && !A.ground.planes.empty() && !B.ground.planes.empty()) {
+      Eigen::Vector4f plane = A.ground.planes.front();
+      if (plane.head<3>().dot(A.origin) + plane[3] < 0) plane = -plane;  // its normal up, to the sensor
+      const GroundAlignment ground =
+          alignGround(*A.cloud, A.ground.ground, *B.cloud, B.ground.ground, plane, A.origin,
+                      c.tracking.ground_cell, params.ground.distance_threshold);
+      if (reach(ground.correction) > tolerance / 10) correctB(ground.correction);
+    }
     if (c.visibility.enabled)
       tbb::parallel_invoke([&] { A.image = imageOf(A); }, [&] { B.image = imageOf(B); });
     judgeBoth();
-    s.correction = Eigen::Matrix4d::Identity();
-    // The static background moved as a whole: the B-to-A transform was off. Judged again through
-    // the corrected one, static surfaces are no longer vacated. (The octree mode is the paper's,
-    // taken as it is.)
-    if (c.visibility.enabled && c.tracking.correct_transform) {
-      const double tolerance = c.visibility.match_tolerance;
+    if (correcting) {
       const Eigen::Matrix4d correction = backgroundCorrection(A.tracks, B.tracks, tolerance);
-      // How far it moves a point 20 m away, a typical range of the tracked clusters.
-      const double reach =
-          correction.block<2, 1>(0, 3).norm() + 20 * std::abs(std::atan2(correction(1, 0), correction(0, 0)));
-      if (reach > tolerance / 2) {
-        s.correction = correction;
-        const Eigen::Matrix4f f = correction.cast<float>();
-        B.judged = transformCloud(*B.cloud, correction);
-        for (Eigen::Vector3f& origin : B.judgedSensors.origins) origin = (f * origin.homogeneous()).head<3>();
-        for (Eigen::Vector4f& plane : B.judgedPlanes) {
-          const Eigen::Vector3f normal = f.topLeftCorner<3, 3>() * plane.head<3>();
-          plane =
-              Eigen::Vector4f(normal.x(), normal.y(), normal.z(), plane[3] - normal.dot(f.block<3, 1>(0, 3)));
-        }
+      if (reach(correction) > tolerance / 10) {
+        correctB(correction * s.correction);
         B.image = imageOf(B);  // A's stands: A did not move
         judgeBoth();
       }
@@ -724,14 +751,16 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
   result.sensor_resolution = {A.resolution, B.resolution};
   result.warnings = pair.warnings;
   if (!s.correction.isIdentity()) {
-    const double cm = 100 * s.correction.block<2, 1>(0, 3).norm();
-    const double deg = std::atan2(s.correction(1, 0), s.correction(0, 0)) * 180 / M_PI;
-    char text[200];
-    std::snprintf(
-        text, sizeof text,
-        "the static background moved by %.0f cm and %.2f deg between the frames: the B-to-A transform "
-        "was off, and was corrected from the tracked clusters",
-        cm, deg);
+    const Eigen::Matrix3d rotation = s.correction.topLeftCorner<3, 3>();
+    const double cm = 100 * s.correction.block<2, 1>(0, 3).norm(), up = 100 * s.correction(2, 3);
+    const double yaw = std::atan2(rotation(1, 0), rotation(0, 0)) * 180 / M_PI;
+    const double tilt = std::acos(std::clamp(rotation(2, 2), -1.0, 1.0)) * 180 / M_PI;
+    char text[300];
+    std::snprintf(text, sizeof text,
+                  "the static background moved by %.0f cm and %.2f deg in the ground plane, %.0f cm up and "
+                  "%.2f deg of tilt between the frames: the B-to-A transform was off, and was corrected "
+                  "from the ground and the tracked clusters",
+                  cm, yaw, up, tilt);
     result.warnings.push_back(text);
   }
   if (result.background_shift.norm() > params.change.visibility.match_tolerance / 2)

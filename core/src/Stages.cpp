@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace dor {
 
@@ -22,6 +23,26 @@ namespace {
 // instead of copying it (makeShared copies every point).
 Cloud::ConstPtr borrow(const Cloud& cloud) {
   return Cloud::ConstPtr(&cloud, [](const Cloud*) {});
+}
+
+// The lowest point (along `up`) of `indices` in each square cell of `cell` m across `up`.
+pcl::Indices lowestPerCell(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& up,
+                           float cell) {
+  const Eigen::Vector3f u = up.unitOrthogonal(), v = up.cross(u);
+  std::unordered_map<std::int64_t, int> lowest;
+  for (int i : indices) {
+    const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+    const auto x = static_cast<std::int64_t>(std::floor(u.dot(p) / cell));
+    const auto y = static_cast<std::int64_t>(std::floor(v.dot(p) / cell));
+    const auto [it, inserted] = lowest.emplace((x << 32) ^ (y & 0xFFFFFFFF), i);
+    if (!inserted && up.dot(p) < up.dot(cloud[static_cast<std::size_t>(it->second)].getVector3fMap()))
+      it->second = i;
+  }
+  pcl::Indices sample;
+  sample.reserve(lowest.size());
+  for (const auto& [key, i] : lowest) sample.push_back(i);
+  std::sort(sample.begin(), sample.end());  // the same sample whatever the map's order
+  return sample;
 }
 
 }  // namespace
@@ -95,20 +116,19 @@ GroundResult removeGround(const Cloud& cloud, const Indices& indices, const Grou
   };
   for (int plane = 0; plane < params.max_planes; ++plane) {
     if (result.rest.size() < static_cast<std::size_t>(params.min_plane_points)) break;
-    // RANSAC finds the plane on an even sample; every point is then tested against it and the
-    // plane refitted to all its inliers. Scoring hypotheses on every point would cost ~10x more
-    // for the same plane.
-    constexpr std::size_t kSample = 20000;
-    const std::size_t stride = std::max<std::size_t>(1, result.rest.size() / kSample);
-    auto sample = std::make_shared<pcl::Indices>();
-    for (std::size_t k = 0; k < result.rest.size(); k += stride) sample->push_back(result.rest[k]);
+    // RANSAC finds the plane on a sample, the lowest point of each cell of the plane across `up`:
+    // mostly ground wherever the sensor saw it, however much of a scene is walls (one try in
+    // three finds a ground of 15 % of the points by sampling at random). Every point is then
+    // tested against the plane and the plane refitted to all its inliers.
+    auto sample = std::make_shared<pcl::Indices>(
+        lowestPerCell(cloud, result.rest, up, static_cast<float>(params.seed_cell)));
     Eigen::Vector4f model;
     bool found = false;
     // A plane that is not the ground leaves the sample and the search goes on in what is left:
     // at most each sensor's horizon band and a ceiling are passed over.
     const std::size_t attempts = sensorOrigins.size() + 2;
     for (std::size_t attempt = 0; attempt < attempts; ++attempt) {
-      if (sample->size() < static_cast<std::size_t>(params.min_plane_points) / stride) break;
+      if (sample->size() < 3) break;
       seg.setIndices(sample);
       pcl::PointIndices sampleInliers;
       pcl::ModelCoefficients coefficients;

@@ -133,10 +133,9 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
   // Staying put is the null hypothesis: a shift must align clearly more points than none does.
   const ClusterMotion still = registration.scored(Eigen::Vector3f::Zero());
   ClusterMotion best = still;
-  for (const Eigen::Vector3f& start :
-       {Eigen::Vector3f(Eigen::Vector3f::Zero()),
-        Eigen::Vector3f(centroidOf(toCloud, to) - centroidOf(fromCloud, from))}) {
-    const ClusterMotion moved = registration.alignedFrom(start);
+  const ClusterMotion settled = registration.alignedFrom(Eigen::Vector3f::Zero());
+  for (const ClusterMotion& moved :
+       {settled, registration.alignedFrom(centroidOf(toCloud, to) - centroidOf(fromCloud, from))}) {
     const bool alignsMore =
         moved.inlier_share > std::max(best.inlier_share, still.inlier_share + params.min_gain);
     // A slow mover shifts by less than the inlier distance: staying put aligns its points too,
@@ -145,6 +144,7 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
                                moved.rmse < 0.5 * still.rmse;
     if (alignsMore || alignsTighter) best = moved;
   }
+  best.settled = settled.translation;
   return best;
 }
 
@@ -319,9 +319,9 @@ Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const s
   std::vector<Eigen::Vector2d> from, to;
   for (std::size_t k = 0; k < a.size(); ++k) {
     if (!mutualPartner(a, b, k)) continue;
-    const Eigen::Vector2d forward = a[k].motion.translation.head<2>().cast<double>();
+    const Eigen::Vector2d forward = a[k].motion.settled.head<2>().cast<double>();
     const Eigen::Vector2d backward =
-        b[static_cast<std::size_t>(a[k].partner)].motion.translation.head<2>().cast<double>();
+        b[static_cast<std::size_t>(a[k].partner)].motion.settled.head<2>().cast<double>();
     if ((forward + backward).norm() > std::max(0.5 * forward.norm(), scale)) continue;
     to.push_back(a[k].centroid.head<2>().cast<double>());
     from.push_back(to.back() + forward);

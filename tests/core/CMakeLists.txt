@@ -11,6 +11,7 @@ add_executable(dor_core_tests
   FastStagesTest.cpp
   DecisionTest.cpp
   GrowthTest.cpp
+  GroundAlignmentTest.cpp
   ScanResolutionTest.cpp
   SequenceCleanerTest.cpp
   VoxelMapTest.cpp

@@ -2,6 +2,7 @@
 // scenes and on the real KITTI pair.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
@@ -239,6 +240,30 @@ TEST(GeneratedScenes, AnOffTransformIsCorrectedFromTheStaticBackground) {
   EXPECT_GE(o.sa, 99.5);
   EXPECT_TRUE(std::any_of(off.warnings.begin(), off.warnings.end(),
                           [](const std::string& w) { return w.find("looks off") != std::string::npos; }));
+}
+
+// An error of the transform in height and tilt (a pose's z and pitch drift most), which the
+// tracked clusters' motion in the ground plane cannot show: the ground both frames saw does.
+TEST(GeneratedScenes, ATransformOffInHeightAndTiltIsCorrectedFromTheGround) {
+  Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1);
+  Eigen::Isometry3d error = Eigen::Isometry3d::Identity();
+  error.translation() = Eigen::Vector3d(0, 0, 0.2);
+  error.linear() = Eigen::AngleAxisd(0.3 * M_PI / 180, Eigen::Vector3d(0.8, 0.6, 0)).matrix();
+  const Eigen::Matrix4d truth = s.pair.b_to_a;
+  s.pair.b_to_a = error.matrix() * truth;
+  const PipelineResult corrected = runPipeline(s.pair, {});
+  // What is left of the error at a point on the road 20 m away, in every direction.
+  for (const Eigen::Vector4d& p : {Eigen::Vector4d(20, 0, -1.7, 1), Eigen::Vector4d(0, 20, -1.7, 1),
+                                   Eigen::Vector4d(-20, 0, -1.7, 1), Eigen::Vector4d(0, -20, -1.7, 1)}) {
+    EXPECT_GT((error.matrix() * p - p).norm(), 0.1);
+    EXPECT_LT((corrected.b_to_a * truth.inverse() * p - p).norm(), 0.03) << p.transpose();
+  }
+  EXPECT_TRUE(std::any_of(corrected.warnings.begin(), corrected.warnings.end(),
+                          [](const std::string& w) { return w.find("cm up") != std::string::npos; }));
+  const Evaluation e = evaluate(corrected.a.labels, s.sequence.frames[0].labels, s.pair.a.cloud.get());
+  std::cout << "20 cm up and 0.3 deg tilted, corrected: SA " << e.sa << " DA " << e.da << "\n";
+  EXPECT_GE(e.sa, 99.8);
+  EXPECT_GE(e.da, 95.0);
 }
 
 TEST(GeneratedScenes, AHandKeptObjectGivesItsWheelsBackToTheGround) {

@@ -83,6 +83,34 @@ TEST(Stages, TheBandOfHorizontalBeamsAtTheSensorsHeightIsNotTheGround) {
   EXPECT_TRUE(fromBelow.planes.empty());
 }
 
+// A street between two facades. A sensor's near-horizontal beams are dense: they draw a band on
+// each facade, below the sensor, holding more points than the road. RANSAC on all the points
+// takes the horizontal plane through both bands; the lowest point of each cell is the road, or a
+// facade's foot on it.
+TEST(Stages, TheRoadBetweenFacadesIsTheGroundNotTheBandTheirBeamsDraw) {
+  std::mt19937 rng(4);
+  Cloud cloud;
+  addPlane(cloud, 6, 0.15f, -1.8f, 0.02f, rng);
+  const std::size_t roadPoints = cloud.size();
+  std::normal_distribution<float> noise(0, 0.02f);
+  std::uniform_real_distribution<float> along(-6, 6);
+  for (const float x : {-6.0f, 6.0f})
+    for (int k = 0; k < 300; ++k)
+      for (float z = -1.8f; z <= 8; z += (z > -0.9f && z < -0.3f) ? 0.02f : 0.2f)
+        cloud.push_back(Point{x + noise(rng), along(rng), z, 0});
+  const auto r = removeGround(cloud, finiteIndices(cloud), GroundParams{});
+  ASSERT_EQ(r.planes.size(), 1u);
+  EXPECT_NEAR(std::abs(r.planes[0][3] / r.planes[0][2]), 1.8, 0.05);
+  EXPECT_GE(r.ground.size(), roadPoints * 98 / 100);
+  EXPECT_LT(r.ground.size(), roadPoints + 2 * 2 * 300 + 100);  // and two rows of each facade's foot
+  // Sampled at random (a cell finer than the points' spacing keeps every point), it is the band.
+  GroundParams everyPoint;
+  everyPoint.seed_cell = 0.001;
+  const auto random = removeGround(cloud, finiteIndices(cloud), everyPoint);
+  ASSERT_EQ(random.planes.size(), 1u);
+  EXPECT_NEAR(std::abs(random.planes[0][3] / random.planes[0][2]), 0.55, 0.15);
+}
+
 TEST(Stages, NoPlaneGivesAWarning) {
   Cloud cloud;
   addBox(cloud, {0, 0, 0}, {0.5f, 0.5f, 0.5f}, 0.1f);

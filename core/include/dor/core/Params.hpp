@@ -24,6 +24,9 @@ struct GroundParams {
   int min_plane_points = 2000;       // a smaller plane is not removed, [3, 1e7]
   bool horizontal_only = true;       // only planes near-perpendicular to the up axis (keeps walls)
   double max_tilt_deg = 12.0;        // deg, allowed angle between plane normal and up, [0, 90]
+  // m, RANSAC samples the lowest point of each cell this wide across the up axis: mostly ground
+  // wherever it was seen (a car's underside or a kerb fills few cells), [0.05, 20]
+  double seed_cell = 1.0;
 };
 
 struct ClusterParams {
@@ -71,9 +74,11 @@ struct TrackingParams {      // each cluster registered onto its partner in the 
   double min_inlier_distance =
       0.15;                   // m, a point aligns within this, or the line spacing at its range, [0.01, 2]
   double max_size_ratio = 4;  // a partner has between 1/ratio and ratio times the points, [1, 100]
-  // When the tracked static background moved as a whole (an error of the B-to-A transform), B is
-  // judged again through the transform corrected from it (visibility evidence only).
+  // When the static background moved as a whole (an error of the B-to-A transform), B is judged
+  // through the transform corrected from it (visibility evidence only): its height and tilt from
+  // the ground both frames saw, its motion in the ground plane from the tracked clusters.
   bool correct_transform = true;
+  double ground_cell = 1.0;  // m, cells in which both frames' ground heights are compared, [0.1, 20]
 };
 
 struct ChangeParams {

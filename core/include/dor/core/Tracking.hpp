@@ -22,6 +22,10 @@ struct ClusterMotion {
   Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // m, maps `from` onto `to`
   double inlier_share = 0;  // points of `from` within `inlier_distance` after alignment
   double rmse = 0;          // m, over those points
+  // m, where the registration from no shift settles, whether or not that beat staying put: an
+  // unbiased estimate of a static cluster's apparent shift (a transform error) where
+  // `translation` is pulled to zero.
+  Eigen::Vector3f settled = Eigen::Vector3f::Zero();
 };
 ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
                               const Indices& to, float inlierDistance, const TrackingParams& params);
