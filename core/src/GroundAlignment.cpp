@@ -6,6 +6,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "dor/core/CellKey.hpp"
+
 namespace dor {
 
 namespace {
@@ -24,6 +26,7 @@ struct CellFit {
   Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();  // unknowns: offset A, offset B, slope x, slope y
   Eigen::Vector4d rhs = Eigen::Vector4d::Zero();
   int count[2] = {0, 0};
+  Eigen::Vector2d corner = Eigen::Vector2d::Zero();  // on the plane, m
   void add(int frame, double x, double y, double h) {
     const Eigen::Vector4d row(frame == 0, frame == 1, x, y);
     normal += row * row.transpose();
@@ -56,25 +59,24 @@ GroundAlignment alignGround(const Cloud& a, const Indices& aGround, const Cloud&
   // Coordinates on the plane: two axes in it, from the point under the pivot.
   const Eigen::Vector3d u = up.unitOrthogonal(), v = up.cross(u);
   const Eigen::Vector3d origin = pivot.cast<double>() - (up.dot(pivot.cast<double>()) + offset) * up;
-  std::unordered_map<std::int64_t, CellFit> cells;
+  std::unordered_map<std::uint64_t, CellFit> cells;
   const Cloud* clouds[2] = {&a, &b};
   const Indices* grounds[2] = {&aGround, &bGround};
   for (int f = 0; f < 2; ++f)
     for (int i : *grounds[f]) {
       const Eigen::Vector3d p = (*clouds[f])[static_cast<std::size_t>(i)].getVector3fMap().cast<double>();
-      const double x = u.dot(p - origin) / cell, y = v.dot(p - origin) / cell;
-      const double i0 = std::floor(x), j0 = std::floor(y);
-      const std::int64_t key =
-          (static_cast<std::int64_t>(i0) << 32) ^ (static_cast<std::int64_t>(j0) & 0xFFFFFFFF);
-      cells[key].add(f, (x - i0) * cell, (y - j0) * cell, up.dot(p) + offset);
+      const double x = u.dot(p - origin), y = v.dot(p - origin);
+      const Eigen::Vector2d corner(std::floor(x / cell) * cell, std::floor(y / cell) * cell);
+      CellFit& fit = cells[cellKey(x, y, cell)];
+      fit.corner = corner;
+      fit.add(f, x - corner.x(), y - corner.y(), up.dot(p) + offset);
     }
   // Per compared cell: its centre on the plane and how much higher B's ground is there.
   std::vector<Eigen::Vector2d> at;
   std::vector<double> rise, precision;
-  for (const auto& [k, fit] : cells) {
+  for (const auto& [key, fit] : cells) {
     if (fit.count[0] < kMinPerCell || fit.count[1] < kMinPerCell) continue;
-    const auto i = static_cast<double>(k >> 32), j = static_cast<double>(static_cast<std::int32_t>(k));
-    at.emplace_back((i + 0.5) * cell, (j + 0.5) * cell);
+    at.push_back(fit.corner + Eigen::Vector2d::Constant(cell / 2));
     const auto [r, variance] = fit.rise();
     rise.push_back(r);
     precision.push_back(1 / variance);

@@ -15,6 +15,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "dor/core/CellKey.hpp"
+
 namespace dor {
 
 namespace {
@@ -29,12 +31,10 @@ Cloud::ConstPtr borrow(const Cloud& cloud) {
 pcl::Indices lowestPerCell(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& up,
                            float cell) {
   const Eigen::Vector3f u = up.unitOrthogonal(), v = up.cross(u);
-  std::unordered_map<std::int64_t, int> lowest;
+  std::unordered_map<std::uint64_t, int> lowest;
   for (int i : indices) {
     const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
-    const auto x = static_cast<std::int64_t>(std::floor(u.dot(p) / cell));
-    const auto y = static_cast<std::int64_t>(std::floor(v.dot(p) / cell));
-    const auto [it, inserted] = lowest.emplace((x << 32) ^ (y & 0xFFFFFFFF), i);
+    const auto [it, inserted] = lowest.emplace(cellKey(u.dot(p), v.dot(p), cell), i);
     if (!inserted && up.dot(p) < up.dot(cloud[static_cast<std::size_t>(it->second)].getVector3fMap()))
       it->second = i;
   }
