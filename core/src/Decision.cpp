@@ -38,9 +38,8 @@ std::string trustNote(const ClusterEvidence& e) {
          fixed(100 * e.transform_error, 0) + " cm";
 }
 
-// The share of the cluster's observed points the other frame left empty, against
-// evidence.vacated_share. A share at the threshold counts as vacated, as in the paper. Its weight
-// is the share of the cluster the other frame observed, full from min_observed_share.
+}  // namespace
+
 Cue vacatedCue(const ClusterEvidence& e, const EvidenceParams& p, bool trackedMotionCounts) {
   Cue cue;
   cue.name = "vacated";
@@ -63,8 +62,6 @@ Cue vacatedCue(const ClusterEvidence& e, const EvidenceParams& p, bool trackedMo
   }
   return cue;
 }
-
-}  // namespace
 
 ClusterDecision decideCluster(const ClusterEvidence& e, const DecisionParams& params) {
   ClusterDecision d;

@@ -152,35 +152,51 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
   }
 }
 
+bool seenMoving(const Cluster& c) {
+  const auto scores = [&](const char* name, auto&& test) {
+    return std::any_of(c.cues.begin(), c.cues.end(), [&](const Cue& q) { return q.name == name && test(q); });
+  };
+  const auto movingScore = [](const Cue& q) { return q.score() > 0; };
+  return c.dynamic && !c.ambiguous && scores("motion", [](const Cue& q) { return q.vote > 0; }) &&
+         (scores("swept", movingScore) || scores("vacated", movingScore));
+}
+
 void removeWhereMoversWere(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b,
-                           const DecisionParams& params) {
+                           const DecisionParams& params, const StayedPoints& stayed, double transformError,
+                           double matchTolerance) {
   auto cueOf = [](const Cluster& c, const char* name) {
     const auto cue = std::find_if(c.cues.begin(), c.cues.end(), [&](const Cue& q) { return q.name == name; });
     return cue == c.cues.end() ? nullptr : &*cue;
   };
   std::vector<int> movers;  // decided before any match is changed
-  for (const Cluster& c : clusters) {
-    const Cue* motion = cueOf(c, "motion");
-    if (c.dynamic && !c.ambiguous && c.part_of < 0 && c.match >= 0 && motion && motion->vote > 0 &&
-        c.aligned_share >= params.motion.min_aligned_share)
+  for (const Cluster& c : clusters)
+    if (seenMoving(c) && c.part_of < 0 && c.match >= 0 && c.aligned_share >= params.motion.min_aligned_share)
       movers.push_back(c.id);
-  }
   for (int id : movers) {
     const Cluster& mover = clusters[static_cast<std::size_t>(id)];
     Cluster& match = clusters[static_cast<std::size_t>(mover.match)];
     if (match.dynamic) continue;
-    // It was tracked too, and neither did the other frame see its points stay nor does its own
-    // registration hold it in place.
+    // It was tracked too, its own registration does not hold it in place, and the other frame did
+    // not see its points stay: matched by something it kept.
     const Cue* own = cueOf(match, "motion");
-    const Cue* vacated = cueOf(match, "vacated");
-    if (!own || own->score() < -params.ambiguity || (vacated && vacated->score() < -params.ambiguity))
-      continue;
+    if (!own || own->score() < -params.ambiguity) continue;
+    ClusterEvidence seen;
+    seen.points = static_cast<int>(match.indices.size());
+    seen.vacated = match.vacated;
+    seen.observed = match.vacated + (match.observed > match.vacated ? stayed(match) : 0);
+    seen.occluded = match.occluded;
+    seen.unobserved = match.unobserved;
+    seen.transform_error = transformError;
+    seen.match_tolerance = matchTolerance;
+    const Cue vacated = vacatedCue(seen, params.evidence, own->vote > 0 && own->weight > 0);
+    if (vacated.score() < -params.ambiguity) continue;
     match.dynamic = true;
     match.rule = "where a mover of the other frame is";
     match.reason = "removed: where cluster " + std::to_string(mover.id) +
                    " of the other frame, removed as moving, registered onto it (" +
                    std::to_string(static_cast<int>(std::lround(100 * mover.aligned_share))) +
-                   "% aligned); its own evidence: " + match.reason;
+                   "% aligned; counting what the other frame kept, " + vacated.text +
+                   "); its own evidence: " + match.reason;
     markDynamic(match, match.indices, match.frame == 0 ? a : b);
   }
 }

@@ -650,18 +650,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         if (params.change.visibility.enabled && partsOf[k].size() >= 2)
           for (std::size_t part : partsOf[k]) split.push_back(judge(f, parts, otherParts, part));
         // Cut where its parts clearly disagree: a mover touching a wall, a hedge or a parked car.
-        // A part is cut out as a mover only when its registration found it moved (the motion cue
-        // votes so, however little it is trusted: a slice's partner in the other frame may be
-        // another slice) and it is seen gone from where it was (its swept or vacated points);
-        // another stays behind as static when larger than a vehicle, or when its own registration
-        // found no motion and the mover's motion does not carry it: the rest of a vehicle slides
-        // along itself with it (a truck's side, seen apart, looks still).
-        auto tracksAsMoving = [&](const Judged& j) {
-          const auto votesMoving = [](const Cue& cue) { return cue.score() > 0; };
-          return j.cluster.dynamic && !j.cluster.ambiguous &&
-                 hasCue(j.cluster, "motion", [](const Cue& cue) { return cue.vote > 0; }) &&
-                 (hasCue(j.cluster, "swept", votesMoving) || hasCue(j.cluster, "vacated", votesMoving));
-        };
+        // A part is cut out as a mover only when it is seen moving (see seenMoving); another stays
+        // behind as static when larger than a vehicle, or when its own registration found no
+        // motion and the mover's motion does not carry it: the rest of a vehicle slides along
+        // itself with it (a truck's side, seen apart, looks still).
         auto staysBehind = [&](const Judged& j, const Judged& mover) {
           if (j.cluster.dynamic || j.cluster.ambiguous || -j.cluster.score < params.decision.ambiguity)
             return false;
@@ -677,8 +669,9 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           return still - carried >= params.change.tracking.min_gain;
         };
         const bool cut = std::any_of(split.begin(), split.end(), [&](const Judged& mover) {
-          return tracksAsMoving(mover) && std::any_of(split.begin(), split.end(),
-                                                      [&](const Judged& j) { return staysBehind(j, mover); });
+          return seenMoving(mover.cluster) && std::any_of(split.begin(), split.end(), [&](const Judged& j) {
+                   return staysBehind(j, mover);
+                 });
         });
         if (!cut) {
           judged[static_cast<std::size_t>(f)].push_back(std::move(all));
@@ -726,7 +719,35 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       const FrameLabels& other = result.clusters[k].frame == 0 ? result.b : result.a;
       result.clusters[k].match = other.cluster[static_cast<std::size_t>(partnerPoints[k])];
     }
-    removeWhereMoversWere(result.clusters, result.a, result.b, params.decision);
+    // Of a match's matched points, those a point the other frame kept is within the match
+    // tolerance of: not one removed as moving (the mover, another view of a mover), nor the ground,
+    // which lies under an object whether it moved or not.
+    const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
+    auto stayed = [&](const Cluster& match) {
+      const FrameStages& self = s.frames[static_cast<std::size_t>(match.frame)];
+      const FrameStages& other = s.frames[static_cast<std::size_t>(1 - match.frame)];
+      const FrameLabels& otherLabels = match.frame == 0 ? result.b : result.a;
+      const Eigen::Vector3f low = match.min.array() - tolerance, high = match.max.array() + tolerance;
+      Indices near;
+      for (int i : other.outliers.inliers) {
+        const Eigen::Vector3f p = (*other.judged)[static_cast<std::size_t>(i)].getVector3fMap();
+        const auto label = static_cast<PointLabel>(otherLabels.labels[static_cast<std::size_t>(i)]);
+        if (label != PointLabel::Dynamic && label != PointLabel::Ground && (p.array() >= low.array()).all() &&
+            (p.array() <= high.array()).all())
+          near.push_back(i);
+      }
+      if (near.empty()) return 0;
+      const PointIndex index(*other.judged, near);
+      const auto& evidenceOf = evidence[static_cast<std::size_t>(match.frame)];
+      int count = 0;
+      for (int i : match.indices)
+        count += evidenceOf[static_cast<std::size_t>(i)] == Evidence::Matched &&
+                 index.nearestWithin((*self.judged)[static_cast<std::size_t>(i)].getVector3fMap(), tolerance)
+                         .index >= 0;
+      return count;
+    };
+    removeWhereMoversWere(result.clusters, result.a, result.b, params.decision, stayed,
+                          background.shift.norm(), params.change.visibility.match_tolerance);
     if (params.decision.growth.enabled)
       for (int f = 0; f < 2; ++f) {
         const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];

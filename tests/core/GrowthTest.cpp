@@ -47,9 +47,14 @@ struct Follower {
 
 }  // namespace
 
+// How many of the match's observed points the other frame matched with a point it kept.
+StayedPoints matchedByOthers(int count) {
+  return [count](const Cluster&) { return count; };
+}
+
 TEST(Growth, WhereAMoverOfTheOtherFrameRegisteredGoesTooAndSaysSo) {
   Follower f;
-  removeWhereMoversWere(f.clusters, f.a, f.b, {});
+  removeWhereMoversWere(f.clusters, f.a, f.b, {}, matchedByOthers(0), 0, 0.3);
   EXPECT_TRUE(f.clusters[0].dynamic);
   EXPECT_NE(f.clusters[0].reason.find("where cluster 1 of the other frame, removed as moving"),
             std::string::npos)
@@ -58,25 +63,43 @@ TEST(Growth, WhereAMoverOfTheOtherFrameRegisteredGoesTooAndSaysSo) {
   for (std::uint8_t label : f.a.labels) EXPECT_EQ(label, static_cast<std::uint8_t>(PointLabel::Dynamic));
 }
 
+// The follower's points in A that B matched, B matched with the follower itself (arrived over its
+// own length where A saw it) and the ground under it. That is no sign it stayed.
+TEST(Growth, PointsOnlyAMoverOrTheGroundMatchedAreNoSignItStayed) {
+  Follower f;
+  f.clusters[0].observed = 3;  // all matched in B, none vacated
+  f.clusters[0].cues[0] = cue("vacated", -1, 1);
+  removeWhereMoversWere(f.clusters, f.a, f.b, {}, matchedByOthers(0), 0, 0.3);
+  EXPECT_TRUE(f.clusters[0].dynamic);
+  EXPECT_NE(f.clusters[0].reason.find("counting what the other frame kept, vacated 0% of the 0% observed"),
+            std::string::npos)
+      << f.clusters[0].reason;
+}
+
 TEST(Growth, NotWhereTheOtherFrameSawItStayOrItsOwnRegistrationHoldsIt) {
   Follower seen;
-  seen.clusters[0].cues[0] = cue("vacated", -1, 1);  // B saw its points in place
-  removeWhereMoversWere(seen.clusters, seen.a, seen.b, {});
+  seen.clusters[0].observed = 3;  // B saw its points in place: matched by something else
+  removeWhereMoversWere(seen.clusters, seen.a, seen.b, {}, matchedByOthers(3), 0, 0.3);
   EXPECT_FALSE(seen.clusters[0].dynamic);
 
   Follower held;
   held.clusters[0].cues[1] = cue("motion", -1, 1);  // registered in place
-  removeWhereMoversWere(held.clusters, held.a, held.b, {});
+  removeWhereMoversWere(held.clusters, held.a, held.b, {}, matchedByOthers(0), 0, 0.3);
   EXPECT_FALSE(held.clusters[0].dynamic);
 
   Follower untracked;
   untracked.clusters[0].cues.erase(untracked.clusters[0].cues.begin() + 1);  // a facade: not tracked
-  removeWhereMoversWere(untracked.clusters, untracked.a, untracked.b, {});
+  removeWhereMoversWere(untracked.clusters, untracked.a, untracked.b, {}, matchedByOthers(0), 0, 0.3);
   EXPECT_FALSE(untracked.clusters[0].dynamic);
+
+  Follower notGone;  // B's view registered as moved, but neither frame saw it leave: a slid facade
+  notGone.clusters[1].cues = {cue("vacated", 0, 1), cue("motion", 1, 0.64), cue("swept", 0, 0)};
+  removeWhereMoversWere(notGone.clusters, notGone.a, notGone.b, {}, matchedByOthers(0), 0, 0.3);
+  EXPECT_FALSE(notGone.clusters[0].dynamic);
 
   Follower loose;
   loose.clusters[1].aligned_share = 0.6;  // the mover's registration aligned too little
-  removeWhereMoversWere(loose.clusters, loose.a, loose.b, {});
+  removeWhereMoversWere(loose.clusters, loose.a, loose.b, {}, matchedByOthers(0), 0, 0.3);
   EXPECT_FALSE(loose.clusters[0].dynamic);
   for (std::uint8_t label : loose.a.labels) EXPECT_EQ(label, static_cast<std::uint8_t>(PointLabel::Static));
 }

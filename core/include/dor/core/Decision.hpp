@@ -71,4 +71,11 @@ struct ClusterDecision {
 // were seen empty: such a shift always leaves some, unless they are hidden.
 ClusterDecision decideCluster(const ClusterEvidence& evidence, const DecisionParams& params);
 
+// The vacated cue: the share of the cluster's observed points the other frame left empty, against
+// evidence.vacated_share (a share at the threshold counts as vacated, as in the paper), weighed by
+// the share the other frame observed (full from min_observed_share) and the transform's error.
+// With `trackedMotionCounts`, few vacated is no evidence against it (an object sliding along
+// itself or moving less than the match tolerance leaves few).
+Cue vacatedCue(const ClusterEvidence& evidence, const EvidenceParams& params, bool trackedMotionCounts);
+
 }  // namespace dor

@@ -1,8 +1,10 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
+#include "dor/core/Decision.hpp"
 #include "dor/core/Params.hpp"
 #include "dor/core/Pipeline.hpp"
 #include "dor/core/SensorRig.hpp"
@@ -32,15 +34,26 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
                          const GrowthFrame& frame, FrameLabels& out, float tolerance,
                          const GrowthParams& params);
 
-// A cluster removed as moving, whose registration onto its match in the other frame found that
-// motion (its motion cue votes moving) and aligned at least motion.min_aligned_share of its
-// points, shows where the same object is in the other frame: a kept match is removed too when it
-// was tracked, and neither its own registration holds it in place nor the other frame saw its
-// points stay (its motion and vacated cues score no lower than -decision.ambiguity). An object
-// seen from
-// behind the place it left (a car following the ego) leaves nothing seen vacated in one frame,
-// while the other frame sees the place it came to empty. Both frames' labels follow.
+// Removed as moving on the evidence of both frames: not ambiguous, its registration found it moved
+// (its motion cue votes moving, however little that registration is trusted: a slice's partner in
+// the other frame may be another slice) and the other frame saw it gone from where it was (its
+// swept or vacated cue scores moving).
+bool seenMoving(const Cluster& c);
+
+// A cluster seen moving whose registration onto its match in the other frame aligned at least
+// motion.min_aligned_share of its points shows where the same object is in the other frame: a kept match is
+// removed too when it was tracked, and neither its own registration holds it in place nor the other frame saw
+// its points stay (its motion cue, and its vacated cue counted with the points the other frame matched by a
+// point it kept, score no lower than -decision.ambiguity). An object seen from behind the place it left (a
+// car following the ego) leaves nothing seen vacated in one frame, while the other frame sees the place it
+// came to empty; and what it matched there is mostly itself, arrived over its own length. Both frames' labels
+// follow. `stayed(match)`: how many of the match's observed points the other frame matched with a point it
+// kept: neither removed as moving (the mover, another view of a mover) nor the ground. `transformError` (m):
+// the static background's apparent shift, against `matchTolerance` (m): the vacated evidence counts less as
+// it grows.
+using StayedPoints = std::function<int(const Cluster& match)>;
 void removeWhereMoversWere(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b,
-                           const DecisionParams& params);
+                           const DecisionParams& params, const StayedPoints& stayed, double transformError,
+                           double matchTolerance);
 
 }  // namespace dor
