@@ -5,6 +5,12 @@
 #include <optional>
 
 namespace dor {
+
+const Cue* findCue(const Cluster& c, const std::string& name) {
+  const auto cue = std::find_if(c.cues.begin(), c.cues.end(), [&](const Cue& q) { return q.name == name; });
+  return cue == c.cues.end() ? nullptr : &*cue;
+}
+
 namespace {
 
 // The space a removed cluster hides from its sensor: its azimuths (widened by `lateral` metres),
@@ -50,8 +56,8 @@ bool heldInPlace(const Cluster& c, const GrowthFrame& fs) {
   const double lineSpacing =
       fs.resolution[sensor].lineSpacingAt(Eigen::Vector3f(c.centroid - fs.sensors.origins[sensor]));
   if (c.max.z() - c.min.z() < 2 * lineSpacing) return false;
-  return std::any_of(c.cues.begin(), c.cues.end(),
-                     [](const Cue& cue) { return cue.name == "motion" && cue.score() < 0; });
+  const Cue* motion = findCue(c, "motion");
+  return motion && motion->score() < 0;
 }
 
 void markDynamic(Cluster& c, const Indices& points, FrameLabels& out) {
@@ -153,21 +159,14 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
 }
 
 bool seenMoving(const Cluster& c) {
-  const auto scores = [&](const char* name, auto&& test) {
-    return std::any_of(c.cues.begin(), c.cues.end(), [&](const Cue& q) { return q.name == name && test(q); });
-  };
-  const auto movingScore = [](const Cue& q) { return q.score() > 0; };
-  return c.dynamic && !c.ambiguous && scores("motion", [](const Cue& q) { return q.vote > 0; }) &&
-         (scores("swept", movingScore) || scores("vacated", movingScore));
+  const Cue *motion = findCue(c, "motion"), *swept = findCue(c, "swept"), *vacated = findCue(c, "vacated");
+  return c.dynamic && !c.ambiguous && motion && motion->vote > 0 &&
+         ((swept && swept->score() > 0) || (vacated && vacated->score() > 0));
 }
 
 void removeWhereMoversWere(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b,
                            const DecisionParams& params, const StayedPoints& stayed, double transformError,
                            double matchTolerance) {
-  auto cueOf = [](const Cluster& c, const char* name) {
-    const auto cue = std::find_if(c.cues.begin(), c.cues.end(), [&](const Cue& q) { return q.name == name; });
-    return cue == c.cues.end() ? nullptr : &*cue;
-  };
   std::vector<int> movers;  // decided before any match is changed
   for (const Cluster& c : clusters)
     if (seenMoving(c) && c.part_of < 0 && c.match >= 0 && c.aligned_share >= params.motion.min_aligned_share)
@@ -178,7 +177,7 @@ void removeWhereMoversWere(std::vector<Cluster>& clusters, FrameLabels& a, Frame
     if (match.dynamic) continue;
     // It was tracked too, its own registration does not hold it in place, and the other frame did
     // not see its points stay: matched by something it kept.
-    const Cue* own = cueOf(match, "motion");
+    const Cue* own = findCue(match, "motion");
     if (!own || own->score() < -params.ambiguity) continue;
     ClusterEvidence seen;
     seen.points = static_cast<int>(match.indices.size());

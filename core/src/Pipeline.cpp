@@ -324,13 +324,6 @@ std::vector<Indices> inCanonicalOrder(std::vector<Indices> clusters) {
   return clusters;
 }
 
-// Whether `c` has a cue named `name` for which `test` holds.
-template <typename Test>
-bool hasCue(const Cluster& c, const std::string& name, Test&& test) {
-  return std::any_of(c.cues.begin(), c.cues.end(),
-                     [&](const Cue& cue) { return cue.name == name && test(cue); });
-}
-
 // The share of `members` within `distance` of a point of `target` once moved by `shift`.
 double alignedShare(const Cloud& cloud, const Indices& members, const PointIndex& target,
                     const Eigen::Vector3f& shift, float distance) {
@@ -659,7 +652,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
             return false;
           if ((j.cluster.max - j.cluster.min).head<2>().maxCoeff() > params.change.tracking.max_extent)
             return true;
-          if (!hasCue(j.cluster, "motion", [](const Cue& cue) { return cue.vote < 0; })) return false;
+          const Cue* motion = findCue(j.cluster, "motion");
+          if (!motion || motion->vote >= 0) return false;
           if (!otherPoints) otherPoints = std::make_unique<PointIndex>(*other.judged, other.ground.rest);
           const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
           const double still =

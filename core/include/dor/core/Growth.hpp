@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "dor/core/Decision.hpp"
@@ -33,6 +34,9 @@ struct GrowthFrame {
 void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std::size_t last,
                          const GrowthFrame& frame, FrameLabels& out, float tolerance,
                          const GrowthParams& params);
+
+// The cluster's cue named `name` ("vacated", "motion", "swept"), or none.
+const Cue* findCue(const Cluster& c, const std::string& name);
 
 // Removed as moving on the evidence of both frames: not ambiguous, its registration found it moved
 // (its motion cue votes moving, however little that registration is trusted: a slice's partner in
