@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "dor/core/JsonInteger.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/Report.hpp"
 
@@ -76,7 +77,8 @@ HandDecisionFile handDecisionsFromJson(const nlohmann::json& json) {
   if (!json.is_object() || json.value("format", std::string()) != kFormat)
     throw std::invalid_argument(std::string("not a hand decision file (\"format\": \"") + kFormat +
                                 "\" missing)");
-  if (json.value("version", 0) != 1) throw std::invalid_argument("unsupported version (this dor reads 1)");
+  if (!json.contains("version") || !json.at("version").is_number_integer() || json.at("version") != 1)
+    throw std::invalid_argument("unsupported version (this dor reads 1)");
   HandDecisionFile file;
   if (json.contains("inputs") && json.at("inputs").is_object()) {
     file.input_a = json.at("inputs").value("a", std::string());
@@ -96,7 +98,7 @@ HandDecisionFile handDecisionsFromJson(const nlohmann::json& json) {
         throw std::invalid_argument("\"decision\" must be \"dynamic\" or \"static\"");
       d.frame = frame == "A" ? 0 : 1;
       d.dynamic = decision == "dynamic";
-      d.indices = entry.at("points").get<std::vector<int>>();
+      d.indices = integersFrom<int>(entry.at("points"), "\"points\"");
       if (d.indices.empty()) throw std::invalid_argument("\"points\" is empty");
       if (*std::min_element(d.indices.begin(), d.indices.end()) < 0)
         throw std::invalid_argument("\"points\" holds a negative index");

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "dor/core/JsonInteger.hpp"
+
 namespace dor {
 namespace {
 
@@ -190,9 +192,7 @@ PipelineParams paramsFromJson(const nlohmann::json& json, const PipelineParams& 
       if (!value.is_boolean()) throw std::invalid_argument("parameter '" + name + "' must be true or false");
       field = value.get<bool>();
     } else if constexpr (std::is_integral_v<T>) {
-      if (!value.is_number_integer())
-        throw std::invalid_argument("parameter '" + name + "' must be an integer");
-      field = value.get<T>();
+      field = integerFrom<T>(value, "parameter '" + name + "'");
     } else {
       if (!value.is_number()) throw std::invalid_argument("parameter '" + name + "' must be a number");
       field = value.get<T>();

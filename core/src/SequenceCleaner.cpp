@@ -13,6 +13,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "dor/core/JsonInteger.hpp"
 #include "dor/core/MapVisibility.hpp"
 #include "dor/core/PointCloudIO.hpp"
 #include "dor/core/Report.hpp"
@@ -61,13 +62,14 @@ nlohmann::json toJson(const ScanRecord& r) {
 ScanRecord recordFromJson(const nlohmann::json& j) {
   ScanRecord r;
   r.name = j.at("scan").get<std::string>();
-  r.index = j.at("index").get<std::size_t>();
-  r.neighbour = j.at("neighbour").get<std::size_t>();
-  r.points = j.at("points").get<std::size_t>();
-  for (auto l : kLabels) r.labelled[static_cast<int>(l)] = j.at("labels").at(labelName(l)).get<std::size_t>();
-  r.kept = j.at("kept").get<std::size_t>();
-  r.clusters = j.at("clusters").get<int>();
-  r.dynamic_clusters = j.at("dynamic_clusters").get<int>();
+  r.index = integerFrom<std::size_t>(j.at("index"), "\"index\"");
+  r.neighbour = integerFrom<std::size_t>(j.at("neighbour"), "\"neighbour\"");
+  r.points = integerFrom<std::size_t>(j.at("points"), "\"points\"");
+  for (auto l : kLabels)
+    r.labelled[static_cast<int>(l)] = integerFrom<std::size_t>(j.at("labels").at(labelName(l)), labelName(l));
+  r.kept = integerFrom<std::size_t>(j.at("kept"), "\"kept\"");
+  r.clusters = integerFrom<int>(j.at("clusters"), "\"clusters\"");
+  r.dynamic_clusters = integerFrom<int>(j.at("dynamic_clusters"), "\"dynamic_clusters\"");
   r.transform_source = j.at("transform_source").get<std::string>();
   r.resolution = j.value("resolution", nlohmann::json::object());
   for (const auto& s : j.at("stages")) {
@@ -383,11 +385,11 @@ CleanOptions readCleanOptions(const std::string& out) {
   CleanOptions options;
   try {
     options.input = config.at("input");
-    options.first = config.at("first").get<std::size_t>();
-    options.last = config.at("last").get<std::size_t>();
-    options.gap = config.at("gap").get<std::size_t>();
+    options.first = integerFrom<std::size_t>(config.at("first"), "\"first\"");
+    options.last = integerFrom<std::size_t>(config.at("last"), "\"last\"");
+    options.gap = integerFrom<std::size_t>(config.at("gap"), "\"gap\"");
     options.map_voxel = config.at("map_voxel").get<double>();
-  } catch (const nlohmann::json::exception& e) {
+  } catch (const std::exception& e) {
     throw std::runtime_error(layout.config().string() + ": " + e.what());
   }
   return options;

@@ -58,6 +58,11 @@ TEST(Params, ErrorsNameTheKey) {
   EXPECT_NE(message(R"({"outliers": {"k": 0}})").find("outliers.k"), std::string::npos);
   EXPECT_NE(message(R"({"outliers": {"k": 1.5}})").find("outliers.k"), std::string::npos);
   EXPECT_NE(message(R"({"keep_noise": 3})").find("keep_noise"), std::string::npos);
+  // Integers beyond the field's type: a float past its range, and one that would wrap to 1.
+  EXPECT_NE(message(R"({"outliers": {"k": 1e99}})").find("'outliers.k' must be an integer of at most"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"outliers": {"k": 4294967297}})").find("'outliers.k' must be at most"),
+            std::string::npos);
   EXPECT_NE(message(R"({"cluster": {"min_size": 100, "max_size": 50}})").find("max_size"), std::string::npos);
 }
 

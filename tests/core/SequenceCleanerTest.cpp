@@ -235,6 +235,27 @@ TEST(SequenceCleaner, RefusesAFolderOfAnotherRunAndTheInputFolder) {
   EXPECT_FALSE(fs::exists(fs::path(sequenceDir()) / "clean.json"));
 }
 
+// A resumed run or --merge reads the first run's clean.json: a count no integer holds (a float
+// beyond any) is named with the file, not cast.
+TEST(SequenceCleaner, AStoredCountBeyondAnyIntegerNamesTheFile) {
+  const auto sequence = openKittiScans(sequenceDir());
+  TempDir out("clean_gap");
+  CleanOptions two;
+  two.last = 1;
+  cleanSequence(sequence, PipelineParams{}, two, out.str());
+  const auto config = out.path() / "clean.json";
+  auto json = nlohmann::json::parse(std::ifstream(config));
+  json["gap"] = 1e99;
+  std::ofstream(config) << json.dump(2);
+  try {
+    readCleanOptions(out.str());
+    FAIL() << "a gap of 1e99 was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("clean.json: \"gap\" must be an integer"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(SequenceCleaner, ABadScanFailsNamingItAndTheOthersAreKept) {
   TempDir input("clean_bad"), out("clean_bad_out");
   fs::copy(sequenceDir(), input.path(), fs::copy_options::recursive | fs::copy_options::overwrite_existing);

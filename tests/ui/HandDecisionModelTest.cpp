@@ -178,6 +178,10 @@ TEST(HandDecisionFile, BadFilesNameTheProblem) {
              "decision": "dynamic", "points": [1]}]})"))
                 .find("decision 0"),
             std::string::npos);
+  EXPECT_NE(message(write(R"({"format": "dor-hand-decisions", "version": 1, "decisions": [{"frame": "A",
+             "decision": "dynamic", "points": [1, 1e59]}]})"))
+                .find("decision 0: \"points\" entry must be an integer"),
+            std::string::npos);
   const std::string missing = message(dir.filePath("missing.json").toStdString());
   EXPECT_NE(missing.find("missing.json"), std::string::npos);
 }

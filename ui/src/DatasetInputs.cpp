@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "dor/core/JsonInteger.hpp"
+
 #ifdef DOR_HAVE_BAG
 #include "dor/bag/BagSequence.hpp"
 #endif
@@ -104,8 +106,8 @@ CleanedRun readCleanedRun(const QString& dir) {
     const auto json = nlohmann::json::parse(in);
     const auto& input = json.at("input");
     run.params = dor::paramsFromJson(json.at("parameters"));
-    run.first = json.at("first").get<int>();
-    run.gap = json.at("gap").get<int>();
+    run.first = dor::integerFrom<int>(json.at("first"), "\"first\"");
+    run.gap = dor::integerFrom<int>(json.at("gap"), "\"gap\"");
     if (input.contains("kitti")) {
       run.kitti = QString::fromStdString(input.at("kitti").get<std::string>());
     } else if (input.contains("bag")) {
