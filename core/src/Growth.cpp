@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
+
+#include "dor/core/PointIndex.hpp"
 
 namespace dor {
 
@@ -197,6 +200,97 @@ void removeWhereMoversWere(std::vector<Cluster>& clusters, FrameLabels& a, Frame
                    "% aligned; counting what the other frame kept, " + vacated.text +
                    "); its own evidence: " + match.reason;
     markDynamic(match, match.indices, match.frame == 0 ? a : b);
+  }
+}
+
+void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b,
+                  const FootprintFrame& frameA, const FootprintFrame& frameB, const DecisionParams& params,
+                  const Eigen::Vector2f& backgroundShift, const Eigen::Vector3f& origin, float distance,
+                  float connect, std::size_t minPoints) {
+  const std::size_t before = clusters.size();
+  for (std::size_t m = 0; m < before; ++m) {
+    const Cluster& mover = clusters[m];
+    if (!seenMoving(mover) || mover.part_of >= 0 || mover.match < 0 ||
+        mover.aligned_share < params.motion.min_aligned_share)
+      continue;
+    const Cluster& match = clusters[static_cast<std::size_t>(mover.match)];
+    if (match.dynamic) continue;
+    const FootprintFrame& self = mover.frame == 0 ? frameA : frameB;
+    const FootprintFrame& there = mover.frame == 0 ? frameB : frameA;
+    // Its registration's shift, from its own frame's time to the other's.
+    Eigen::Vector3f shift = mover.displacement;
+    shift.head<2>() += backgroundShift;
+    if (mover.frame == 1) shift = -shift;
+    Cloud carried;
+    for (int i : mover.indices) {
+      Point p = self.cloud[static_cast<std::size_t>(i)];
+      p.getVector3fMap() += shift;
+      carried.push_back(p);
+    }
+    Indices all(carried.size());
+    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+    const PointIndex footprint(carried, all);
+    // Seeded where the footprint lies, grown through the vacated points within `connect` of one
+    // another: a registration onto a cluster holding more than the mover is off by a fraction.
+    Indices vacated;
+    for (int i : match.indices)
+      if (there.evidence[static_cast<std::size_t>(i)] == Evidence::Vacated) vacated.push_back(i);
+    const auto at = [&](int i) { return there.cloud[static_cast<std::size_t>(i)].getVector3fMap(); };
+    std::vector<char> taken(vacated.size(), 0);
+    std::vector<std::size_t> front;
+    for (std::size_t k = 0; k < vacated.size(); ++k)
+      if (footprint.nearestWithin(at(vacated[k]), distance).index >= 0) taken[k] = 1, front.push_back(k);
+    while (!front.empty()) {
+      const Eigen::Vector3f p = at(vacated[front.back()]);
+      front.pop_back();
+      for (std::size_t k = 0; k < vacated.size(); ++k)
+        if (!taken[k] && (at(vacated[k]) - p).squaredNorm() <= connect * connect)
+          taken[k] = 1, front.push_back(k);
+    }
+    Indices cut;
+    for (std::size_t k = 0; k < vacated.size(); ++k)
+      if (taken[k]) cut.push_back(vacated[k]);
+    if (cut.size() < minPoints || cut.size() == match.indices.size()) continue;
+    Cluster part;
+    part.id = static_cast<int>(clusters.size());
+    part.frame = match.frame;
+    part.indices = cut;
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = -lo, sum = Eigen::Vector3f::Zero();
+    for (int i : cut) {
+      const Eigen::Vector3f p = there.cloud[static_cast<std::size_t>(i)].getVector3fMap();
+      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p), sum += p;
+    }
+    part.min = lo, part.max = hi;
+    part.centroid = sum / static_cast<float>(cut.size());
+    part.range = (part.centroid - origin).norm();
+    part.observed = part.vacated = static_cast<int>(cut.size());
+    part.vacated_share = part.observed_share = 1;
+    part.match = mover.id;
+    part.displacement = mover.displacement;
+    part.speed = mover.speed;
+    part.motion = mover.motion;
+    part.dynamic = true;
+    part.rule = "the place a mover left";
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "removed: cut out of cluster %d, where cluster %d of the other frame, removed as moving "
+                  "(%.1f m/s), was at this frame's time: %zu points the other frame saw through",
+                  match.id, mover.id, mover.speed, cut.size());
+    part.reason = why;
+    Cluster& rest = clusters[static_cast<std::size_t>(mover.match)];
+    std::vector<char> isCut(there.evidence.size(), 0);
+    for (int i : cut) isCut[static_cast<std::size_t>(i)] = 1;
+    rest.indices.erase(std::remove_if(rest.indices.begin(), rest.indices.end(),
+                                      [&](int i) { return isCut[static_cast<std::size_t>(i)] != 0; }),
+                       rest.indices.end());
+    rest.vacated -= part.vacated, rest.observed -= part.observed;
+    rest.vacated_share = rest.observed > 0 ? static_cast<double>(rest.vacated) / rest.observed : 0.0;
+    rest.observed_share = static_cast<double>(rest.observed) / static_cast<double>(rest.indices.size());
+    rest.reason += "; " + std::to_string(cut.size()) + " points cut out as cluster " +
+                   std::to_string(part.id) + ", where cluster " + std::to_string(mover.id) +
+                   " of the other frame was";
+    markDynamic(part, part.indices, part.frame == 0 ? a : b);
+    clusters.push_back(std::move(part));
   }
 }
 

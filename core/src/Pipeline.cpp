@@ -751,6 +751,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
             f == 0 ? result.a : result.b, static_cast<float>(params.cluster.tolerance),
             params.decision.growth);
       }
+    cutOutMovers(result.clusters, result.a, result.b, {*A.judged, evidence[0]}, {*B.judged, evidence[1]},
+                 params.decision, background.shift.cast<float>(), pair.a.sensor_origin, tolerance,
+                 static_cast<float>(params.cluster.split_tolerance),
+                 static_cast<std::size_t>(params.change.tracking.min_points));
   });
   s.stats[5].name = kStages[5];
   s.stats[5].ms = decisionMs;

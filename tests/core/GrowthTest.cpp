@@ -103,3 +103,87 @@ TEST(Growth, NotWhereTheOtherFrameSawItStayOrItsOwnRegistrationHoldsIt) {
   EXPECT_FALSE(loose.clusters[0].dynamic);
   for (std::uint8_t label : loose.a.labels) EXPECT_EQ(label, static_cast<std::uint8_t>(PointLabel::Static));
 }
+
+// A cyclist riding past a parked truck, within the cluster tolerance of it in A: one cluster
+// there. In B the cyclist, 1.5 m on, is a cluster of its own, removed as moving; its registration
+// onto A's cluster (which holds the truck too) is 0.3 m short. B saw through the cyclist's place
+// in A and one point at the truck's far end (a stray return); the rest of the truck it matched.
+struct PastATruck {
+  std::vector<Cluster> clusters;
+  FrameLabels a, b;
+  Cloud cloudA, cloudB;
+  std::vector<Evidence> evidenceA, evidenceB;
+  Indices truck, cyclist;
+  PastATruck() {
+    for (float x = 0; x <= 4; x += 0.1f) {
+      truck.push_back(static_cast<int>(cloudA.size()));
+      cloudA.push_back(Point{x, 0, 0.5f, 0});
+      evidenceA.push_back(x == 0 ? Evidence::Vacated : Evidence::Matched);
+    }
+    for (float x = 4.15f; x <= 5.2f; x += 0.1f) {
+      cyclist.push_back(static_cast<int>(cloudA.size()));
+      cloudA.push_back(Point{x, 0.15f, 0.5f, 0});
+      evidenceA.push_back(Evidence::Vacated);
+      cloudB.push_back(Point{x + 1.5f, 0.15f, 0.5f, 0});
+      evidenceB.push_back(Evidence::Vacated);
+    }
+    Cluster inA;
+    inA.id = 0;
+    inA.indices = truck;
+    inA.indices.insert(inA.indices.end(), cyclist.begin(), cyclist.end());
+    inA.observed = static_cast<int>(inA.indices.size());
+    inA.vacated = static_cast<int>(cyclist.size()) + 1;
+    inA.reason = "kept: evidence -1.00";
+    Cluster inB;
+    inB.id = 1;
+    inB.frame = 1;
+    for (std::size_t i = 0; i < cloudB.size(); ++i) inB.indices.push_back(static_cast<int>(i));
+    inB.match = 0;
+    inB.dynamic = true;
+    inB.aligned_share = 1.0;
+    inB.speed = 12;
+    inB.displacement = {1.2f, 0, 0};
+    inB.cues = {cue("vacated", 1, 1), cue("motion", 1, 0.9), cue("swept", 1, 0.9)};
+    clusters = {inA, inB};
+    a.labels.assign(cloudA.size(), static_cast<std::uint8_t>(PointLabel::Static));
+    a.cluster.assign(cloudA.size(), 0);
+    b.labels.assign(cloudB.size(), static_cast<std::uint8_t>(PointLabel::Dynamic));
+    b.cluster.assign(cloudB.size(), 1);
+  }
+  void cut() {
+    cutOutMovers(clusters, a, b, {cloudA, evidenceA}, {cloudB, evidenceB}, {}, Eigen::Vector2f::Zero(),
+                 Eigen::Vector3f::Zero(), 0.3f, 0.2f, 5);
+  }
+};
+
+TEST(Growth, TheMoversPlaceIsCutOutOfTheClusterItTouchedAndSaysSo) {
+  PastATruck scene;
+  scene.cut();
+  ASSERT_EQ(scene.clusters.size(), 3u);
+  const Cluster& part = scene.clusters[2];
+  EXPECT_TRUE(part.dynamic);
+  EXPECT_EQ(part.frame, 0);
+  EXPECT_EQ(part.indices, scene.cyclist);
+  EXPECT_NE(part.reason.find("cut out of cluster 0, where cluster 1 of the other frame, removed as moving"),
+            std::string::npos)
+      << part.reason;
+  EXPECT_EQ(scene.clusters[0].indices, scene.truck);
+  EXPECT_FALSE(scene.clusters[0].dynamic);
+  EXPECT_NE(scene.clusters[0].reason.find("points cut out as cluster 2"), std::string::npos);
+  for (int i : scene.cyclist)
+    EXPECT_EQ(scene.a.labels[static_cast<std::size_t>(i)], static_cast<std::uint8_t>(PointLabel::Dynamic));
+  for (int i : scene.truck)
+    EXPECT_EQ(scene.a.labels[static_cast<std::size_t>(i)], static_cast<std::uint8_t>(PointLabel::Static));
+}
+
+TEST(Growth, NothingIsCutWhereNoMoverSeenMovingWas) {
+  PastATruck untracked;
+  untracked.clusters[1].cues[1] = cue("motion", 0, 0);  // its registration found no motion
+  untracked.cut();
+  EXPECT_EQ(untracked.clusters.size(), 2u);
+  PastATruck loose;
+  loose.clusters[1].aligned_share = 0.6;  // its registration aligned too little
+  loose.cut();
+  EXPECT_EQ(loose.clusters.size(), 2u);
+  for (std::uint8_t label : loose.a.labels) EXPECT_EQ(label, static_cast<std::uint8_t>(PointLabel::Static));
+}

@@ -60,4 +60,22 @@ void removeWhereMoversWere(std::vector<Cluster>& clusters, FrameLabels& a, Frame
                            const DecisionParams& params, const StayedPoints& stayed, double transformError,
                            double matchTolerance);
 
+// A mover seen moving (as removeWhereMoversWere takes them) shows where it was at the other
+// frame's time: its points carried there by its tracked motion. Of its match, when kept, the
+// points the other frame saw through (vacated) within `distance` (m) of them, and those within
+// `connect` (m) of one of these in turn, are the mover in that frame, clustered with what it
+// touched (a cyclist passing a parked truck). They become a removed cluster of their own,
+// appended to `clusters`, when there are `minPoints` of them (what tracking needs to follow a
+// cluster). Per frame: `cloud` (A's coordinates, as the change stage judged it) and `evidence`
+// (per point, see visibilityEvidence); `backgroundShift` (m) is what Cluster::displacement
+// leaves out; `origin`: A's sensor, for the cluster's range.
+struct FootprintFrame {
+  const Cloud& cloud;
+  const std::vector<Evidence>& evidence;
+};
+void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b,
+                  const FootprintFrame& frameA, const FootprintFrame& frameB, const DecisionParams& params,
+                  const Eigen::Vector2f& backgroundShift, const Eigen::Vector3f& origin, float distance,
+                  float connect, std::size_t minPoints);
+
 }  // namespace dor
