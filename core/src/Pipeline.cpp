@@ -499,10 +499,12 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     auto judgeBoth = [&] {
       tbb::parallel_invoke([&] { judge(A, B); }, [&] { judge(B, A); });
       reconcileTracks({*A.judged, A.clusters, A.judgedSensors, A.resolution},
-                      {*B.judged, B.clusters, B.judgedSensors, B.resolution}, A.tracks, B.tracks, c);
+                      {*B.judged, B.clusters, B.judgedSensors, B.resolution}, A.tracks, B.tracks, c,
+                      /*mutualPairsHold=*/false);
       if (!A.partTracks.empty() && !B.partTracks.empty())
         reconcileTracks({*A.judged, A.parts, A.judgedSensors, A.resolution},
-                        {*B.judged, B.parts, B.judgedSensors, B.resolution}, A.partTracks, B.partTracks, c);
+                        {*B.judged, B.parts, B.judgedSensors, B.resolution}, A.partTracks, B.partTracks, c,
+                        /*mutualPairsHold=*/true);
     };
     // B judged through the B-to-A transform corrected by `correction` (of B's points in A's frame).
     auto correctB = [&](const Eigen::Matrix4d& correction) {

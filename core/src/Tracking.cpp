@@ -214,16 +214,16 @@ namespace {
 
 // A cluster chosen as partner by clusters of the other frame that it did not choose itself
 // registers onto each of them too and keeps the one it aligns best with (a truck that the
-// nearest centroid paired with the parked car it hides, while the truck of the other frame chose it).
+// nearest centroid paired with the parked car it hides, while the truck of the other frame chose
+// it); with `mutualPairsHold`, not when its own partner chose it back.
 void chooseAmongChoosers(const ClusteredFrame& self, const ClusteredFrame& other,
                          std::vector<ClusterTrack>& tracks, const std::vector<ClusterTrack>& otherTracks,
-                         const TrackingParams& t) {
+                         const TrackingParams& t, bool mutualPairsHold) {
   std::vector<std::vector<int>> choosers(tracks.size());
   for (std::size_t k = 0; k < otherTracks.size(); ++k) {
     const int j = otherTracks[k].partner;
-    // A cluster whose partner chose it back keeps it.
     if (j >= 0 && tracks[static_cast<std::size_t>(j)].partner >= 0 &&
-        !mutualPartner(tracks, otherTracks, static_cast<std::size_t>(j)))
+        (!mutualPairsHold || !mutualPartner(tracks, otherTracks, static_cast<std::size_t>(j))))
       choosers[static_cast<std::size_t>(j)].push_back(static_cast<int>(k));
   }
   tbb::parallel_for(std::size_t{0}, tracks.size(), [&](std::size_t j) {
@@ -244,11 +244,11 @@ void chooseAmongChoosers(const ClusteredFrame& self, const ClusteredFrame& other
 }  // namespace
 
 void reconcileTracks(const ClusteredFrame& a, const ClusteredFrame& b, std::vector<ClusterTrack>& aTracks,
-                     std::vector<ClusterTrack>& bTracks, const ChangeParams& params) {
+                     std::vector<ClusterTrack>& bTracks, const ChangeParams& params, bool mutualPairsHold) {
   const TrackingParams& t = params.tracking;
   const std::vector<ClusterTrack> aChose = aTracks;
-  chooseAmongChoosers(a, b, aTracks, bTracks, t);
-  chooseAmongChoosers(b, a, bTracks, aChose, t);
+  chooseAmongChoosers(a, b, aTracks, bTracks, t, mutualPairsHold);
+  chooseAmongChoosers(b, a, bTracks, aChose, t, mutualPairsHold);
   std::vector<std::size_t> disagreeing;  // clusters of A
   for (std::size_t k = 0; k < aTracks.size(); ++k) {
     if (!mutualPartner(aTracks, bTracks, k)) continue;

@@ -150,31 +150,37 @@ TEST(GeneratedScenes, MoversTouchingParkedCarsOrAHedgeAreCutOutOfTheirCluster) {
 // beams (taken for the ground plane once), its side slides along itself (one way registers no
 // shift), and it hides parked cars (once taken along in its shadow).
 TEST(GeneratedScenes, ATruckAlongsideIsRemovedAndTheParkedCarsItHidesAreKept) {
-  const auto seq = sim::generateScenario("truck-hiding-parked", 2, sim::sensorProfile("vlp-32c"), {0.0, 0.1});
-  FramePair pair;
-  pair.a = seq.frames[0].frame;
-  pair.b = seq.frames[1].frame;
-  pair.b_to_a = seq.transformBToA(0, 1);
-  const auto result = runPipeline(pair, PipelineParams{});
-  std::map<std::string, std::pair<int, int>> removed;  // name -> (removed, points)
-  for (std::size_t i = 0; i < seq.frames[0].labels.size(); ++i)
-    for (const auto& o : seq.objects)
-      if (o.instance == seq.frames[0].labels[i] >> 16) {
-        auto& [gone, points] = removed[o.name];
-        gone += result.a.labels[i] == static_cast<std::uint8_t>(PointLabel::Dynamic);
-        ++points;
-      }
-  const auto share = [&](const std::string& name) {
-    const auto [gone, points] = removed.at(name);
-    return static_cast<double>(gone) / points;
-  };
-  EXPECT_GT(share("truck-overtaking"), 0.95);  // 0 before
-  for (const auto& [name, counts] : removed) {
-    if (name.rfind("parked-", 0) != 0) continue;
-    EXPECT_LT(share(name), 0.02) << name;
+  // At 0.5 s the truck of B stands beside the parked car it hid in A, whose centroid is the
+  // nearest: the two chose each other, and the truck of A, 5.5 m back, was left without its
+  // partner (the truck 0 % removed and the car 100 % before).
+  for (const auto& [sensor, gap] : {std::pair{"vlp-32c", 0.1}, std::pair{"hdl-64e", 0.5}}) {
+    SCOPED_TRACE(std::string(sensor) + ", " + std::to_string(gap) + " s");
+    const auto seq = sim::generateScenario("truck-hiding-parked", 2, sim::sensorProfile(sensor), {0.0, gap});
+    FramePair pair;
+    pair.a = seq.frames[0].frame;
+    pair.b = seq.frames[1].frame;
+    pair.b_to_a = seq.transformBToA(0, 1);
+    const auto result = runPipeline(pair, PipelineParams{});
+    std::map<std::string, std::pair<int, int>> removed;  // name -> (removed, points)
+    for (std::size_t i = 0; i < seq.frames[0].labels.size(); ++i)
+      for (const auto& o : seq.objects)
+        if (o.instance == seq.frames[0].labels[i] >> 16) {
+          auto& [gone, points] = removed[o.name];
+          gone += result.a.labels[i] == static_cast<std::uint8_t>(PointLabel::Dynamic);
+          ++points;
+        }
+    const auto share = [&](const std::string& name) {
+      const auto [gone, points] = removed.at(name);
+      return static_cast<double>(gone) / points;
+    };
+    EXPECT_GT(share("truck-overtaking"), 0.95);  // 0 before
+    for (const auto& [name, counts] : removed) {
+      if (name.rfind("parked-", 0) != 0) continue;
+      EXPECT_LT(share(name), 0.02) << name;
+    }
+    const auto eval = evaluate(result.a.labels, seq.frames[0].labels, pair.a.cloud.get());
+    EXPECT_GT(eval.sa, 99.5);
   }
-  const auto eval = evaluate(result.a.labels, seq.frames[0].labels, pair.a.cloud.get());
-  EXPECT_GT(eval.sa, 99.5);
 }
 
 TEST(GeneratedScenes, ClustersCarryEvidenceAndSpeed) {

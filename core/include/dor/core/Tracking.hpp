@@ -54,14 +54,18 @@ struct ClusterTrack {
 std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const ClusteredFrame& other,
                                         double maxShift, const ChangeParams& params);
 
-// First, a cluster chosen by clusters of the other frame, whose own partner did not choose it
-// back, registers onto each of them too and keeps the partner onto which it registers a shift that aligns
-// more of it. Then, for two clusters that chose each other but whose registrations disagree (one slid back to
-// no shift along a face while the other found the motion), one rigid motion explains both: each side's answer
-// is refined on both clusters, and the one that aligns the larger share of the two together, if it beats
-// staying put as registerCluster's shifts must, is kept for both.
+// First, a cluster chosen by clusters of the other frame registers onto each of them too and
+// keeps the partner onto which it registers a shift that aligns more of it; with
+// `mutualPairsHold`, only a cluster whose own partner did not choose it back. Whole clusters are
+// paired by the nearest centroid, which pairs a truck of one frame with the parked car it hides
+// in the other when the car's own pick is that truck too; the parts of clusters (faces a few
+// scan lines apart) that chose each other are mostly one face, which a larger part's better
+// alignment would take away. Then, for two clusters that chose each other but whose registrations disagree
+// (one slid back to no shift along a face while the other found the motion), one rigid motion explains both:
+// each side's answer is refined on both clusters, and the one that aligns the larger share of the two
+// together, if it beats staying put as registerCluster's shifts must, is kept for both.
 void reconcileTracks(const ClusteredFrame& a, const ClusteredFrame& b, std::vector<ClusterTrack>& aTracks,
-                     std::vector<ClusterTrack>& bTracks, const ChangeParams& params);
+                     std::vector<ClusterTrack>& bTracks, const ChangeParams& params, bool mutualPairsHold);
 
 // Cluster k of one frame and its partner chose each other.
 bool mutualPartner(const std::vector<ClusterTrack>& self, const std::vector<ClusterTrack>& other,
