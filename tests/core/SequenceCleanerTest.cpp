@@ -214,12 +214,18 @@ TEST(SequenceCleaner, ShardsAndAnInterruptedRunGiveTheSameBytes) {
   EXPECT_EQ(test::cleanOutputs(resumed.path()), test::cleanOutputs(whole.path()));
 }
 
-TEST(SequenceCleaner, RefusesAFolderOfAnotherRunAndTheInputFolder) {
-  const auto sequence = openKittiScans(sequenceDir());
-  TempDir out("clean_other");
+// The sequence's first two scans cleaned into `out` with the default parameters.
+CleanOptions cleanFirstTwo(const std::shared_ptr<const ScanSequence>& sequence, const TempDir& out) {
   CleanOptions two;
   two.last = 1;
   cleanSequence(sequence, PipelineParams{}, two, out.str());
+  return two;
+}
+
+TEST(SequenceCleaner, RefusesAFolderOfAnotherRunAndTheInputFolder) {
+  const auto sequence = openKittiScans(sequenceDir());
+  TempDir out("clean_other");
+  const CleanOptions two = cleanFirstTwo(sequence, out);
   PipelineParams other;
   other.cluster.tolerance = 0.4;
   try {
@@ -238,11 +244,8 @@ TEST(SequenceCleaner, RefusesAFolderOfAnotherRunAndTheInputFolder) {
 // A resumed run or --merge reads the first run's clean.json: a count no integer holds (a float
 // beyond any) is named with the file, not cast.
 TEST(SequenceCleaner, AStoredCountBeyondAnyIntegerNamesTheFile) {
-  const auto sequence = openKittiScans(sequenceDir());
   TempDir out("clean_gap");
-  CleanOptions two;
-  two.last = 1;
-  cleanSequence(sequence, PipelineParams{}, two, out.str());
+  cleanFirstTwo(openKittiScans(sequenceDir()), out);
   const auto config = out.path() / "clean.json";
   auto json = nlohmann::json::parse(std::ifstream(config));
   json["gap"] = 1e99;
