@@ -4,7 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <optional>
+#include <unordered_map>
 
+#include "dor/core/CellKey.hpp"
 #include "dor/core/PointIndex.hpp"
 
 namespace dor {
@@ -240,12 +242,21 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     std::vector<std::size_t> front;
     for (std::size_t k = 0; k < vacated.size(); ++k)
       if (footprint.nearestWithin(at(vacated[k]), distance).index >= 0) taken[k] = 1, front.push_back(k);
-    while (!front.empty()) {
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;  // of `connect`, across the ground
+    if (connect > 0)
+      for (std::size_t k = 0; k < vacated.size(); ++k)
+        cells[cellKey(at(vacated[k]).x(), at(vacated[k]).y(), connect)].push_back(k);
+    while (!front.empty() && connect > 0) {
       const Eigen::Vector3f p = at(vacated[front.back()]);
       front.pop_back();
-      for (std::size_t k = 0; k < vacated.size(); ++k)
-        if (!taken[k] && (at(vacated[k]) - p).squaredNorm() <= connect * connect)
-          taken[k] = 1, front.push_back(k);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy) {
+          const auto cell = cells.find(cellKey(p.x() + dx * connect, p.y() + dy * connect, connect));
+          if (cell == cells.end()) continue;
+          for (std::size_t k : cell->second)
+            if (!taken[k] && (at(vacated[k]) - p).squaredNorm() <= connect * connect)
+              taken[k] = 1, front.push_back(k);
+        }
     }
     Indices cut;
     for (std::size_t k = 0; k < vacated.size(); ++k)
