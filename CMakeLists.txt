@@ -67,10 +67,10 @@ endfunction()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search octree filters sample_consensus segmentation)
-# Debian's PCLConfig appends all of VTK to PCL_LIBRARIES, and the targets of pcl_io and
-# pcl_segmentation (through pcl_features) carry VTK, OpenNI and their include paths. The core
-# links PCL component by component, those two by their library files alone, so that neither VTK
-# nor Qt reaches it or the CLI.
+# Debian's PCLConfig appends all of VTK to its aggregate list of PCL libraries, and the targets
+# of pcl_io and pcl_segmentation (through pcl_features) carry VTK, OpenNI and their include
+# paths. The core links PCL component by component, those two by their library files alone, so
+# that neither VTK nor Qt reaches it or the CLI.
 add_library(dor_pcl INTERFACE)
 target_link_libraries(dor_pcl INTERFACE pcl_common pcl_kdtree pcl_search pcl_octree pcl_filters
   pcl_sample_consensus ${PCL_SEGMENTATION_LIBRARY} ${PCL_IO_LIBRARY})

@@ -11,6 +11,38 @@
 
 namespace dor {
 
+void describePoints(Cluster& c, const Cloud& cloud, const std::vector<Evidence>& evidenceOf) {
+  c.centroid = Eigen::Vector3f::Zero();
+  c.min = Eigen::Vector3f::Constant(INFINITY);
+  c.max = Eigen::Vector3f::Constant(-INFINITY);
+  c.observed = c.vacated = c.occluded = c.unobserved = 0;
+  for (int i : c.indices) {
+    const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+    c.centroid += p;
+    c.min = c.min.cwiseMin(p);
+    c.max = c.max.cwiseMax(p);
+    switch (evidenceOf[static_cast<std::size_t>(i)]) {
+      case Evidence::Matched:
+        ++c.observed;
+        break;
+      case Evidence::Vacated:
+        ++c.observed, ++c.vacated;
+        break;
+      case Evidence::Occluded:
+        ++c.occluded;
+        break;
+      case Evidence::Unobserved:
+        ++c.unobserved;
+        break;
+      case Evidence::NotJudged:
+        break;
+    }
+  }
+  c.centroid /= static_cast<float>(c.indices.size());
+  c.vacated_share = c.observed > 0 ? static_cast<double>(c.vacated) / c.observed : 0.0;
+  c.observed_share = static_cast<double>(c.observed) / static_cast<double>(c.indices.size());
+}
+
 const Cue* findCue(const Cluster& c, const std::string& name) {
   const auto cue = std::find_if(c.cues.begin(), c.cues.end(), [&](const Cue& q) { return q.name == name; });
   return cue == c.cues.end() ? nullptr : &*cue;
@@ -169,13 +201,16 @@ bool seenMoving(const Cluster& c) {
          ((swept && swept->score() > 0) || (vacated && vacated->score() > 0));
 }
 
+bool showsItsMatch(const Cluster& c, const DecisionParams& params) {
+  return seenMoving(c) && c.part_of < 0 && c.match >= 0 && c.aligned_share >= params.motion.min_aligned_share;
+}
+
 void removeWhereMoversWere(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b,
                            const DecisionParams& params, const StayedPoints& stayed, double transformError,
                            double matchTolerance) {
   std::vector<int> movers;  // decided before any match is changed
   for (const Cluster& c : clusters)
-    if (seenMoving(c) && c.part_of < 0 && c.match >= 0 && c.aligned_share >= params.motion.min_aligned_share)
-      movers.push_back(c.id);
+    if (showsItsMatch(c, params)) movers.push_back(c.id);
   for (int id : movers) {
     const Cluster& mover = clusters[static_cast<std::size_t>(id)];
     Cluster& match = clusters[static_cast<std::size_t>(mover.match)];
@@ -212,9 +247,7 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
   const std::size_t before = clusters.size();
   for (std::size_t m = 0; m < before; ++m) {
     const Cluster& mover = clusters[m];
-    if (!seenMoving(mover) || mover.part_of >= 0 || mover.match < 0 ||
-        mover.aligned_share < params.motion.min_aligned_share)
-      continue;
+    if (!showsItsMatch(mover, params)) continue;
     const Cluster& match = clusters[static_cast<std::size_t>(mover.match)];
     if (match.dynamic) continue;
     const FootprintFrame& self = mover.frame == 0 ? frameA : frameB;
@@ -223,17 +256,10 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     Eigen::Vector3f shift = mover.displacement;
     shift.head<2>() += backgroundShift;
     if (mover.frame == 1) shift = -shift;
-    Cloud carried;
-    for (int i : mover.indices) {
-      Point p = self.cloud[static_cast<std::size_t>(i)];
-      p.getVector3fMap() += shift;
-      carried.push_back(p);
-    }
-    Indices all(carried.size());
-    for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
-    const PointIndex footprint(carried, all);
-    // Seeded where the footprint lies, grown through the vacated points within `connect` of one
-    // another: a registration onto a cluster holding more than the mover is off by a fraction.
+    const PointIndex mine(self.cloud, mover.indices);
+    // Seeded where its points, carried, lie (each vacated point carried back onto them), grown
+    // through the vacated points within `connect` of one another: a registration onto a cluster
+    // holding more than the mover is off by a fraction.
     Indices vacated;
     for (int i : match.indices)
       if (there.evidence[static_cast<std::size_t>(i)] == Evidence::Vacated) vacated.push_back(i);
@@ -241,7 +267,7 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     std::vector<char> taken(vacated.size(), 0);
     std::vector<std::size_t> front;
     for (std::size_t k = 0; k < vacated.size(); ++k)
-      if (footprint.nearestWithin(at(vacated[k]), distance).index >= 0) taken[k] = 1, front.push_back(k);
+      if (mine.nearestWithin(at(vacated[k]) - shift, distance).index >= 0) taken[k] = 1, front.push_back(k);
     std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;  // of `connect`, across the ground
     if (connect > 0)
       for (std::size_t k = 0; k < vacated.size(); ++k)
@@ -266,16 +292,8 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     part.id = static_cast<int>(clusters.size());
     part.frame = match.frame;
     part.indices = cut;
-    Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = -lo, sum = Eigen::Vector3f::Zero();
-    for (int i : cut) {
-      const Eigen::Vector3f p = there.cloud[static_cast<std::size_t>(i)].getVector3fMap();
-      lo = lo.cwiseMin(p), hi = hi.cwiseMax(p), sum += p;
-    }
-    part.min = lo, part.max = hi;
-    part.centroid = sum / static_cast<float>(cut.size());
+    describePoints(part, there.cloud, there.evidence);
     part.range = (part.centroid - origin).norm();
-    part.observed = part.vacated = static_cast<int>(cut.size());
-    part.vacated_share = part.observed_share = 1;
     part.match = mover.id;
     part.displacement = mover.displacement;
     part.speed = mover.speed;
@@ -294,9 +312,8 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     rest.indices.erase(std::remove_if(rest.indices.begin(), rest.indices.end(),
                                       [&](int i) { return isCut[static_cast<std::size_t>(i)] != 0; }),
                        rest.indices.end());
-    rest.vacated -= part.vacated, rest.observed -= part.observed;
-    rest.vacated_share = rest.observed > 0 ? static_cast<double>(rest.vacated) / rest.observed : 0.0;
-    rest.observed_share = static_cast<double>(rest.observed) / static_cast<double>(rest.indices.size());
+    describePoints(rest, there.cloud, there.evidence);
+    rest.range = (rest.centroid - origin).norm();
     rest.reason += "; " + std::to_string(cut.size()) + " points cut out as cluster " +
                    std::to_string(part.id) + ", where cluster " + std::to_string(mover.id) +
                    " of the other frame was";

@@ -201,40 +201,6 @@ std::vector<Evidence> evidencePerPoint(const FrameStages& fs, std::size_t points
   return of;
 }
 
-// Cluster k's points, extent and evidence counts.
-Cluster describeCluster(const ClusterSet& set, std::size_t k, const std::vector<Evidence>& evidenceOf) {
-  Cluster c;
-  c.indices = set.clusters[k];
-  c.min = Eigen::Vector3f::Constant(INFINITY);
-  c.max = Eigen::Vector3f::Constant(-INFINITY);
-  for (int i : c.indices) {
-    const Eigen::Vector3f p = (*set.frame.judged)[static_cast<std::size_t>(i)].getVector3fMap();
-    c.centroid += p;
-    c.min = c.min.cwiseMin(p);
-    c.max = c.max.cwiseMax(p);
-    switch (evidenceOf[static_cast<std::size_t>(i)]) {
-      case Evidence::Matched:
-        ++c.observed;
-        break;
-      case Evidence::Vacated:
-        ++c.observed, ++c.vacated;
-        break;
-      case Evidence::Occluded:
-        ++c.occluded;
-        break;
-      case Evidence::Unobserved:
-        ++c.unobserved;
-        break;
-      case Evidence::NotJudged:
-        break;
-    }
-  }
-  c.centroid /= static_cast<float>(c.indices.size());
-  c.vacated_share = c.observed > 0 ? static_cast<double>(c.vacated) / c.observed : 0.0;
-  c.observed_share = static_cast<double>(c.observed) / static_cast<double>(c.indices.size());
-  return c;
-}
-
 std::vector<Evidence> membersEvidence(const Indices& members, const std::vector<Evidence>& evidenceOf) {
   std::vector<Evidence> out;
   out.reserve(members.size());
@@ -602,7 +568,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       Judged j;
       Cluster& c = j.cluster;
       const auto& evidenceOf = evidence[static_cast<std::size_t>(f)];
-      c = describeCluster(self, k, evidenceOf);
+      c.indices = self.clusters[k];
+      describePoints(c, *self.frame.judged, evidenceOf);
       c.range = (c.centroid - A.origin).norm();
       const ClusterEvidence e =
           gatherEvidence(c, self, other, f == 0, k, evidenceOf, evidence[static_cast<std::size_t>(1 - f)],

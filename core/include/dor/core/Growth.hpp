@@ -35,6 +35,10 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
                          const GrowthFrame& frame, FrameLabels& out, float tolerance,
                          const GrowthParams& params);
 
+// The cluster's centroid, extent and evidence counts (and shares), from its indices into
+// `cloud` and each point's evidence.
+void describePoints(Cluster& c, const Cloud& cloud, const std::vector<Evidence>& evidenceOf);
+
 // The cluster's cue named `name` ("vacated", "motion", "swept"), or none.
 const Cue* findCue(const Cluster& c, const std::string& name);
 
@@ -44,31 +48,35 @@ const Cue* findCue(const Cluster& c, const std::string& name);
 // swept or vacated cue scores moving).
 bool seenMoving(const Cluster& c);
 
-// A cluster seen moving whose registration onto its match in the other frame aligned at least
-// motion.min_aligned_share of its points shows where the same object is in the other frame: a kept match is
-// removed too when it was tracked, and neither its own registration holds it in place nor the other frame saw
-// its points stay (its motion cue, and its vacated cue counted with the points the other frame matched by a
-// point it kept, score no lower than -decision.ambiguity). An object seen from behind the place it left (a
-// car following the ego) leaves nothing seen vacated in one frame, while the other frame sees the place it
-// came to empty; and what it matched there is mostly itself, arrived over its own length. Both frames' labels
-// follow. `stayed(match)`: how many of the match's observed points the other frame matched with a point it
-// kept: neither removed as moving (the mover, another view of a mover) nor the ground. `transformError` (m):
-// the static background's apparent shift, against `matchTolerance` (m): the vacated evidence counts less as
-// it grows.
+// Seen moving, and its registration onto its match in the other frame (not a part taken in a
+// shadow) aligned at least motion.min_aligned_share of its points: the match is where the same
+// object is in the other frame.
+bool showsItsMatch(const Cluster& c, const DecisionParams& params);
+
+// Where a cluster shows its match (showsItsMatch), a kept match is removed too when it was tracked,
+// and neither its own registration holds it in place nor the other frame saw its points stay (its
+// motion cue, and its vacated cue counted with the points the other frame matched by a point it
+// kept, score no lower than -decision.ambiguity). An object seen from behind the place it left (a
+// car following the ego) leaves nothing seen vacated in one frame, while the other frame sees the
+// place it came to empty; and what it matched there is mostly itself, arrived over its own length.
+// Both frames' labels follow. `stayed(match)`: how many of the match's observed points the other
+// frame matched with a point it kept: neither removed as moving (the mover, another view of a
+// mover) nor the ground. `transformError` (m): the static background's apparent shift, against
+// `matchTolerance` (m): the vacated evidence counts less as it grows.
 using StayedPoints = std::function<int(const Cluster& match)>;
 void removeWhereMoversWere(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b,
                            const DecisionParams& params, const StayedPoints& stayed, double transformError,
                            double matchTolerance);
 
-// A mover seen moving (as removeWhereMoversWere takes them) shows where it was at the other
-// frame's time: its points carried there by its tracked motion. Of its match, when kept, the
-// points the other frame saw through (vacated) within `distance` (m) of them, and those within
-// `connect` (m) of one of these in turn, are the mover in that frame, clustered with what it
-// touched (a cyclist passing a parked truck). They become a removed cluster of their own,
-// appended to `clusters`, when there are `minPoints` of them (what tracking needs to follow a
-// cluster). Per frame: `cloud` (A's coordinates, as the change stage judged it) and `evidence`
-// (per point, see visibilityEvidence); `backgroundShift` (m) is what Cluster::displacement
-// leaves out; `origin`: A's sensor, for the cluster's range.
+// A mover that shows its match (showsItsMatch) shows where it was at the other frame's time: its
+// points carried there by its tracked motion. Of its match, when kept, the points the other frame
+// saw through (vacated) within `distance` (m) of them, and those within `connect` (m) of one of
+// these in turn, are the mover in that frame, clustered with what it touched (a cyclist passing a
+// parked truck). They become a removed cluster of their own, appended to `clusters`, when there
+// are `minPoints` of them (what tracking needs to follow a cluster). Per frame: `cloud` (A's
+// coordinates, as the change stage judged it) and `evidence` (per point, see visibilityEvidence);
+// `backgroundShift` (m) is what Cluster::displacement leaves out; `origin`: A's sensor, for the
+// clusters' range.
 struct FootprintFrame {
   const Cloud& cloud;
   const std::vector<Evidence>& evidence;
