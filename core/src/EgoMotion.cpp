@@ -402,6 +402,11 @@ Eigen::Matrix4d integrateImu(const std::vector<ImuSample>& samples, double timeA
   Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
   T.topLeftCorner<3, 3>() = R;
   T.topRightCorner<3, 1>() = p;
+  // Finite rates can still overflow (a rotation vector's norm squared beyond a double).
+  if (!T.allFinite())
+    throw std::invalid_argument("integrateImu: the integrated motion between " + number(timeA) + " and " +
+                                number(timeB) +
+                                " s is not finite (rates or velocities beyond any vehicle's)");
   return T;
 }
 

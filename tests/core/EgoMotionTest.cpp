@@ -152,6 +152,18 @@ TEST(EgoMotionImu, ThrowsWhenTheSamplesDoNotCoverTheFrames) {
   EXPECT_THROW(integrateImu(samples, 0.0, 0.1), std::invalid_argument);
 }
 
+TEST(EgoMotionImu, ThrowsWhenFiniteRatesOverflowTheMotion) {
+  std::vector<ImuSample> samples;
+  for (int k = 0; k <= 10; ++k)
+    samples.push_back({0.01 * k, Eigen::Vector3d(0.0, 6e251, 0.59), Eigen::Vector3d::UnitX()});
+  try {
+    integrateImu(samples, 0.0, 0.1);
+    FAIL() << "a rotation rate of 6e251 rad/s was integrated";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+  }
+}
+
 TEST(EgoMotionImu, CsvReaderRejectsMalformedFilesNamingThem) {
   TempDir dir;
   const std::string header = "time,wx,wy,wz,vx,vy,vz\n";
