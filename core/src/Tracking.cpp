@@ -78,6 +78,7 @@ class Registration {
   }
 
   ClusterMotion alignedFrom(Eigen::Vector3f t) const {
+    t.z() = 0;
     for (int iteration = 0; iteration < 15; ++iteration) {
       // Wide correspondences first to reach the object, then tight ones to settle on it.
       const auto gate = static_cast<float>(params_.registration_gate * (iteration < 5 ? 1.0 : 0.4));
@@ -92,6 +93,7 @@ class Registration {
       }
       if (used == 0) break;
       shift /= static_cast<float>(used);
+      shift.z() = 0;
       t += shift;
       if (shift.norm() < 1e-3f) break;
     }
@@ -107,7 +109,9 @@ class Registration {
       const PointIndex::Neighbour n = target_.nearestWithin(
           fromCloud_[static_cast<std::size_t>(i)].getVector3fMap() + t, inlierDistance_);
       if (n.index < 0) continue;
-      sum += n.distance2;
+      const Eigen::Vector3f residual = toCloud_[static_cast<std::size_t>(n.index)].getVector3fMap() -
+                                       fromCloud_[static_cast<std::size_t>(i)].getVector3fMap() - t;
+      sum += residual.head<2>().squaredNorm();
       ++inliers;
     }
     m.inlier_share = static_cast<double>(inliers) / static_cast<double>(sample_.size());

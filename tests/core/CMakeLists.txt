@@ -17,6 +17,7 @@ add_executable(dor_core_tests
   VoxelMapTest.cpp
   DegenerateCloudTest.cpp
   SensorRigTest.cpp
+  TrackingTest.cpp
 )
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/EgoMotionTest.cpp)
   target_sources(dor_core_tests PRIVATE EgoMotionTest.cpp)

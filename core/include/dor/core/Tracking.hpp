@@ -17,11 +17,15 @@ namespace dor {
 // the null hypothesis: a shift is kept only when it aligns tracking.min_gain more of the points
 // (a wall seen over different lengths slides along itself and must not look moving), or at
 // least as many with under half the residual (a slow mover, whose points mostly stay within
-// `inlierDistance` of where they were).
+// `inlierDistance` of where they were). The translation is horizontal and the residual measured
+// across the ground: movers move along the ground (the frames' height and tilt are the ground
+// alignment's), and a vertical shift would fit one face of an object onto another face of it in
+// the other frame (a bumper onto the windscreen above it), or fit the different heights at which
+// the scan lines cross a walker.
 struct ClusterMotion {
-  Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // m, maps `from` onto `to`
+  Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // m, maps `from` onto `to`; z = 0
   double inlier_share = 0;  // points of `from` within `inlier_distance` after alignment
-  double rmse = 0;          // m, over those points
+  double rmse = 0;          // m, over those points, of the residual's horizontal part
   // m, where the registration from no shift settles, whether or not that beat staying put: an
   // unbiased estimate of a static cluster's apparent shift (a transform error) where
   // `translation` is pulled to zero.
