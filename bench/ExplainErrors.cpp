@@ -41,14 +41,27 @@ int main(int argc, char** argv) {
   std::optional<Eigen::Matrix4d> trueBToA;  // where the scene knows it: the transform without noise
   if (std::string(argv[1]) == "--scenario" && argc >= 6) {
     const double gap = std::stod(argv[5]);
+    // The sequence `dor matrix` generates, A and one frame per default gap: the sensor's noise
+    // and dropout of B are drawn in that order, so a sequence of A and B alone is another scan.
+    const std::vector<double> gaps = dor::sim::MatrixSpec{}.gaps;
+    const auto gapIndex = static_cast<std::uint64_t>(
+        std::min_element(gaps.begin(), gaps.end(),
+                         [&](double x, double y) { return std::abs(x - gap) < std::abs(y - gap); }) -
+        gaps.begin());
+    std::vector<double> times = {0.0};
+    if (std::abs(gaps[gapIndex] - gap) < 1e-9)
+      times.insert(times.end(), gaps.begin(), gaps.end());
+    else
+      times.push_back(gap);  // not a gap of the matrix
+    const int b = times.size() == 2 ? 1 : static_cast<int>(gapIndex) + 1;
     const auto seq = dor::sim::generateScenario(argv[3], static_cast<std::uint32_t>(std::stoul(argv[4])),
-                                                dor::sim::sensorProfile(argv[2]), {0.0, gap});
+                                                dor::sim::sensorProfile(argv[2]), times);
     pair.a = seq.frames[0].frame;
-    pair.b = seq.frames[1].frame;
-    pair.b_to_a = seq.transformBToA(0, 1);
+    pair.b = seq.frames[static_cast<std::size_t>(b)].frame;
+    pair.b_to_a = seq.transformBToA(0, b);
     trueBToA = pair.b_to_a;
     truth = seq.frames[0].labels;
-    truthB = seq.frames[1].labels;
+    truthB = seq.frames[static_cast<std::size_t>(b)].labels;
     for (const auto& o : seq.objects) names[o.instance] = o.name;
     for (int k = 6; k < argc; ++k) {
       const std::string set = argv[k];
@@ -63,11 +76,6 @@ int main(int argc, char** argv) {
         return n.name == set.substr(eq + 1);
       });
       if (level == levels.end()) throw std::invalid_argument("unknown pose noise " + set.substr(eq + 1));
-      const std::vector<double> gaps = {0.1, 0.3, 0.5};
-      const auto gapIndex = static_cast<std::uint64_t>(
-          std::min_element(gaps.begin(), gaps.end(),
-                           [&](double x, double y) { return std::abs(x - gap) < std::abs(y - gap); }) -
-          gaps.begin());
       const std::uint64_t key =
           dor::sim::hashKeys(std::stoul(argv[4]), dor::sim::hashName(std::string(argv[2]) + "|" + argv[3]),
                              static_cast<std::uint64_t>(level - levels.begin()), gapIndex);
