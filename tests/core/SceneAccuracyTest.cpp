@@ -400,11 +400,12 @@ TEST(GeneratedScenes, ARigIsJudgedFromEachPointsOwnSensor) {
   const Evaluation between = evaluate(single.a.labels, truth, pair.a.cloud.get());
   std::cout << "static removed: " << own.static_removed << " from each point's sensor, "
             << between.static_removed << " from one origin; DA " << own.da << " and " << between.da << "\n";
-  // 68 against 183 (seed 1, where it was 139 against 753 when written, has 153 against 153 since
-  // registrations move along the ground only). Not on every scene: across the dual rig's scenes
-  // at 0.1 and 0.3 s one origin removes fewer static points in a few (a grazing surface between
-  // sparse beams no longer counts as seen through either way).
-  EXPECT_LT(static_cast<double>(own.static_removed), 0.95 * static_cast<double>(between.static_removed));
+  // 139 against 753 when written (seed 1). Since registrations move along the ground only, most
+  // of the difference is gone: seed 1 153 against 153; seed 3 68 against 183 with g++ but 68
+  // against 68 with clang (another object flips); across the dual rig's scenes at 0.1 and 0.3 s
+  // one origin even removes fewer static points in a few. What holds: never more from each
+  // point's own sensor here.
+  EXPECT_LE(own.static_removed, between.static_removed);
   EXPECT_GE(own.da, between.da - 1.0);
   ASSERT_EQ(perSensor.sensor_resolution[0].size(), 2u);
   EXPECT_EQ(single.sensor_resolution[0].size(), 1u);
