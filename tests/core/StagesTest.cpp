@@ -290,3 +290,39 @@ TEST(Stages, RangeImageFindsEveryPointWithinTheDistanceAsABruteForceSearchDoes) 
   EXPECT_LT(found, queries * 3 / 4);
   EXPECT_FALSE(RangeImage(cloud, {}, {0, 0, 0}, resolution).hasPointWithin({1, 0, 0}, 1));
 }
+
+// Two sensors stacked 1 m apart. The upper one saw a surface 10 m away in A; in B it saw that
+// surface only 0.35 m higher (outside the match tolerance, two of its 1-deg rows up), and the
+// lower one saw something 30 m away along a ray that passes 0.33 m below the place. From the
+// point between the sensors that far return lies right on the ray to the place: judged from
+// there, the place is seen through; along each sensor's own ray, neither reached it.
+TEST(Stages, ARigsPlacesAreJudgedAlongEachSensorsOwnRays) {
+  const Eigen::Vector3f upper(0, 0, 0), lower(0, 0, -1), between(0, 0, -0.5f);
+  Cloud query;
+  query.push_back(Point{10, 0, 0.3f, 0});
+  Cloud reference;
+  reference.push_back(Point{10, 0, 0.65f, 0});  // the upper sensor's
+  const float far = 30 * std::tan(std::atan2(0.8f, 10.f));
+  reference.push_back(Point{30, 0, -0.5f + far, 0});  // the lower sensor's
+  ScanResolution resolution;
+  resolution.elevation_rad = M_PI / 180;
+  const ChangeParams params;
+  FrameSensors rig;
+  rig.origins = {upper, lower};
+  FrameSensors queryRig = rig;
+  queryRig.of = {0};
+  FrameSensors referenceRig = rig;
+  referenceRig.of = {0, 1};
+  const SensorImages perSensor(reference, finiteIndices(reference), referenceRig, {resolution, resolution});
+  const auto notMatched = matchedPoints(query, finiteIndices(query), perSensor, params, queryRig);
+  ASSERT_EQ(notMatched, std::vector<char>{0});
+  EXPECT_EQ(visibilityEvidence(query, finiteIndices(query), notMatched, perSensor, params, queryRig).front(),
+            Evidence::Unobserved);
+
+  FrameSensors oneOrigin;
+  oneOrigin.origins = {between};
+  const SensorImages fromBetween(reference, finiteIndices(reference), oneOrigin, {resolution});
+  EXPECT_EQ(
+      visibilityEvidence(query, finiteIndices(query), notMatched, fromBetween, params, oneOrigin).front(),
+      Evidence::Vacated);
+}
