@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -134,12 +135,43 @@ class BagScans final : public ScanSequence {
 
   std::string where(std::size_t i) const { return file_ + " " + topic_ + " #" + std::to_string(i); }
 
+  // ROS's deserializer sizes each string and array by its length field before it reads the
+  // bytes: a length beyond the message would allocate gigabytes. Each is checked against what is
+  // left of the serialized message first.
+  static void checkLengths(const rosbag::MessageInstance& m) {
+    std::vector<std::uint8_t> bytes(m.size());
+    ros::serialization::OStream out(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+    m.write(out);
+    std::size_t at = 0;
+    const auto skip = [&](std::size_t n) {
+      if (n > bytes.size() - at) throw std::runtime_error("a field runs past the message's end");
+      at += n;
+    };
+    const auto length = [&] {
+      skip(4);
+      std::uint32_t n;
+      std::memcpy(&n, bytes.data() + at - 4, 4);
+      return static_cast<std::size_t>(n);
+    };
+    skip(4 + 8);     // header.seq, header.stamp
+    skip(length());  // header.frame_id
+    skip(4 + 4);     // height, width
+    const std::size_t fields = length();
+    for (std::size_t f = 0; f < fields; ++f) {
+      skip(length());   // name
+      skip(4 + 1 + 4);  // offset, datatype, count
+    }
+    skip(1 + 4 + 4);  // is_bigendian, point_step, row_step
+    skip(length());   // data
+  }
+
   sensor_msgs::PointCloud2::ConstPtr instantiate(std::size_t i) const {
     if (i >= messages_.size())
       throw std::runtime_error(file_ + ": " + topic_ + " has " + std::to_string(messages_.size()) +
                                " scans, no scan " + std::to_string(i));
     const std::lock_guard lock(mutex_);  // one reader at a time: rosbag::Bag is not thread-safe
     try {
+      checkLengths(messages_[i]);
       auto message = messages_[i].instantiate<sensor_msgs::PointCloud2>();
       if (!message) throw std::runtime_error("not a " + std::string(kPointCloud));
       return message;
