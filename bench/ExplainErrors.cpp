@@ -48,12 +48,13 @@ int main(int argc, char** argv) {
         std::min_element(gaps.begin(), gaps.end(),
                          [&](double x, double y) { return std::abs(x - gap) < std::abs(y - gap); }) -
         gaps.begin());
+    const bool matrixGap = std::abs(gaps[gapIndex] - gap) < 1e-9;
     std::vector<double> times = {0.0};
-    if (std::abs(gaps[gapIndex] - gap) < 1e-9)
+    if (matrixGap)
       times.insert(times.end(), gaps.begin(), gaps.end());
     else
-      times.push_back(gap);  // not a gap of the matrix
-    const int b = times.size() == 2 ? 1 : static_cast<int>(gapIndex) + 1;
+      times.push_back(gap);
+    const int b = matrixGap ? static_cast<int>(gapIndex) + 1 : 1;
     const auto seq = dor::sim::generateScenario(argv[3], static_cast<std::uint32_t>(std::stoul(argv[4])),
                                                 dor::sim::sensorProfile(argv[2]), times);
     pair.a = seq.frames[0].frame;

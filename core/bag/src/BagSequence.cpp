@@ -6,6 +6,8 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include <boost/make_shared.hpp>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -135,10 +137,10 @@ class BagScans final : public ScanSequence {
 
   std::string where(std::size_t i) const { return file_ + " " + topic_ + " #" + std::to_string(i); }
 
-  // ROS's deserializer sizes each string and array by its length field before it reads the
-  // bytes: a length beyond the message would allocate gigabytes. Each is checked against what is
-  // left of the serialized message first.
-  static void checkLengths(const rosbag::MessageInstance& m) {
+  // The message's serialized bytes, once each string and array length in them is checked: ROS's
+  // deserializer sizes each by its length field before it reads the bytes, and a length beyond
+  // the message would allocate gigabytes.
+  static std::vector<std::uint8_t> checkedBytes(const rosbag::MessageInstance& m) {
     std::vector<std::uint8_t> bytes(m.size());
     ros::serialization::OStream out(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
     m.write(out);
@@ -163,6 +165,7 @@ class BagScans final : public ScanSequence {
     }
     skip(1 + 4 + 4);  // is_bigendian, point_step, row_step
     skip(length());   // data
+    return bytes;
   }
 
   sensor_msgs::PointCloud2::ConstPtr instantiate(std::size_t i) const {
@@ -171,9 +174,12 @@ class BagScans final : public ScanSequence {
                                " scans, no scan " + std::to_string(i));
     const std::lock_guard lock(mutex_);  // one reader at a time: rosbag::Bag is not thread-safe
     try {
-      checkLengths(messages_[i]);
-      auto message = messages_[i].instantiate<sensor_msgs::PointCloud2>();
-      if (!message) throw std::runtime_error("not a " + std::string(kPointCloud));
+      if (!messages_[i].isType<sensor_msgs::PointCloud2>())
+        throw std::runtime_error("not a " + std::string(kPointCloud));
+      std::vector<std::uint8_t> bytes = checkedBytes(messages_[i]);
+      auto message = boost::make_shared<sensor_msgs::PointCloud2>();
+      ros::serialization::IStream in(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
+      ros::serialization::deserialize(in, *message);
       return message;
     } catch (const std::exception& e) {
       throw std::runtime_error(where(i) + ": cannot read (" + e.what() + ")");
