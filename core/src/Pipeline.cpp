@@ -201,6 +201,19 @@ std::vector<Evidence> evidencePerPoint(const FrameStages& fs, std::size_t points
   return of;
 }
 
+// The evidence a place a tracked shift left gives, per point of the frame's input: that of
+// evidencePerPoint, but a point the other frame matched only along its ray (its return within the
+// margin, no point within the match tolerance) gives none. A mover that went less than the margin
+// along the ray shows itself there: that is what its own motion predicts, not a sign it stayed.
+std::vector<Evidence> sweptEvidencePerPoint(const FrameStages& fs, std::size_t points) {
+  std::vector<Evidence> of = evidencePerPoint(fs, points);
+  if (fs.matched.empty()) return of;  // the octree mode
+  for (std::size_t k = 0; k < fs.ground.rest.size(); ++k)
+    if (fs.evidence[k] == Evidence::Matched && !fs.matched[k])
+      of[static_cast<std::size_t>(fs.ground.rest[k])] = Evidence::NotJudged;
+  return of;
+}
+
 std::vector<Evidence> membersEvidence(const Indices& members, const std::vector<Evidence>& evidenceOf) {
   std::vector<Evidence> out;
   out.reserve(members.size());
@@ -210,8 +223,8 @@ std::vector<Evidence> membersEvidence(const Indices& members, const std::vector<
 
 // What the decision weighs for cluster k of `fs`.
 ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const ClusterSet& other, bool fromA,
-                               std::size_t k, const std::vector<Evidence>& evidenceOf,
-                               const std::vector<Evidence>& otherEvidenceOf,
+                               std::size_t k, const std::vector<Evidence>& sweptEvidenceOf,
+                               const std::vector<Evidence>& otherSweptEvidenceOf,
                                const BackgroundMotion& background, double gap, const PipelineParams& params) {
   ClusterEvidence e;
   e.points = static_cast<int>(c.indices.size());
@@ -251,14 +264,14 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
   e.registered_shift = translation.head<2>().norm();
   const SweptPoints left =
-      sweptPoints(*fs.judged, c.indices, membersEvidence(c.indices, evidenceOf), translation, tolerance);
+      sweptPoints(*fs.judged, c.indices, membersEvidence(c.indices, sweptEvidenceOf), translation, tolerance);
   e.swept_observed = left.observed;
   e.swept_vacated = left.vacated;
   if (e.mutual) {
     const ClusterTrack& back = other.tracks[static_cast<std::size_t>(track.partner)];
     const Indices& partner = other.clusters[static_cast<std::size_t>(track.partner)];
     const SweptPoints arrived =
-        sweptPoints(*other.frame.judged, partner, membersEvidence(partner, otherEvidenceOf),
+        sweptPoints(*other.frame.judged, partner, membersEvidence(partner, otherSweptEvidenceOf),
                     back.motion.translation, tolerance);
     e.arrival_observed = arrived.observed;
     e.arrival_vacated = arrived.vacated;
@@ -558,6 +571,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     result.background_shift = background.shift;
     const std::array<std::vector<Evidence>, 2> evidence = {evidencePerPoint(A, pair.a.size()),
                                                            evidencePerPoint(B, pair.b.size())};
+    const std::array<std::vector<Evidence>, 2> sweptEvidence = {sweptEvidencePerPoint(A, pair.a.size()),
+                                                                sweptEvidencePerPoint(B, pair.b.size())};
     // A decided cluster, with the first point of the cluster it was tracked onto (-1: none).
     struct Judged {
       Cluster cluster;
@@ -572,8 +587,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       describePoints(c, *self.frame.judged, evidenceOf);
       c.range = (c.centroid - A.origin).norm();
       const ClusterEvidence e =
-          gatherEvidence(c, self, other, f == 0, k, evidenceOf, evidence[static_cast<std::size_t>(1 - f)],
-                         background, gap, params);
+          gatherEvidence(c, self, other, f == 0, k, sweptEvidence[static_cast<std::size_t>(f)],
+                         sweptEvidence[static_cast<std::size_t>(1 - f)], background, gap, params);
       if (e.tracked) {
         const ClusterTrack& track = self.tracks[k];
         j.partnerPoint = other.clusters[static_cast<std::size_t>(track.partner)].front();

@@ -66,6 +66,26 @@ const sim::ObjectInfo& objectNamed(const sim::GeneratedSequence& seq, const std:
   throw std::runtime_error("no object " + name);
 }
 
+// A matrix case's pair (A at 0, B `gap` later) run with the defaults: the share of the named
+// object's points in A removed, and their number.
+std::pair<double, int> removedInScenario(const std::string& scenario, std::uint32_t seed,
+                                         const std::string& sensor, double gap, const std::string& object) {
+  const auto seq = sim::generateScenario(scenario, seed, sim::sensorProfile(sensor), {0.0, gap});
+  FramePair pair;
+  pair.a = seq.frames[0].frame;
+  pair.b = seq.frames[1].frame;
+  pair.b_to_a = seq.transformBToA(0, 1);
+  const auto result = runPipeline(pair, PipelineParams{});
+  const std::uint32_t instance = objectNamed(seq, object).instance;
+  int removed = 0, points = 0;
+  for (std::size_t i = 0; i < seq.frames[0].labels.size(); ++i) {
+    if (seq.frames[0].labels[i] >> 16 != instance) continue;
+    removed += result.a.labels[i] == static_cast<std::uint8_t>(PointLabel::Dynamic);
+    ++points;
+  }
+  return {points ? static_cast<double>(removed) / points : 0.0, points};
+}
+
 }  // namespace
 
 class GeneratedScenes : public ::testing::TestWithParam<std::tuple<sim::SceneConfig::Motion, double>> {};
@@ -185,24 +205,25 @@ TEST(GeneratedScenes, ATruckAlongsideIsRemovedAndTheParkedCarsItHidesAreKept) {
 
 // A car following a dual VLP-32C rig shows two faces 1.4 m apart (bumper and windscreen), each a
 // cluster; it gains 3.3 m in 0.3 s, so the nearest face of the other frame is the other one.
-TEST(GeneratedScenes, AFollowersFacesAreEachTrackedOntoThemselves) {
-  const auto seq = sim::generateScenario("following", 2, sim::sensorProfile("vlp-32c-dual"), {0.0, 0.3});
-  FramePair pair;
-  pair.a = seq.frames[0].frame;
-  pair.b = seq.frames[1].frame;
-  pair.b_to_a = seq.transformBToA(0, 1);
-  const auto result = runPipeline(pair, PipelineParams{});
-  int removed = 0, points = 0;
-  for (const auto& o : seq.objects) {
-    if (o.name != "follower") continue;
-    for (std::size_t i = 0; i < seq.frames[0].labels.size(); ++i) {
-      if (seq.frames[0].labels[i] >> 16 != o.instance) continue;
-      removed += result.a.labels[i] == static_cast<std::uint8_t>(PointLabel::Dynamic);
-      ++points;
-    }
+// On a VLP-16 (rows 2 deg apart) a cyclist 10 m away moves 0.4 to 0.5 m in 0.1 s, little more
+// than the visibility margin: the other frame's return on the ray through the strip it left is
+// the cyclist itself. That strip, matched along the ray with no point within the match tolerance,
+// no longer counts as seen still.
+TEST(GeneratedScenes, ASparseSensorsCyclistIsRemovedAtATenthOfASecond) {
+  for (const auto& [scenario, seed, cyclist] :
+       {std::tuple<const char*, std::uint32_t, const char*>{"ego-standing", 2, "cyclist"},
+        {"ego-slow", 1, "cyclist"},
+        {"cyclists", 3, "cyclist-ahead"}}) {
+    const auto [removed, points] = removedInScenario(scenario, seed, "vlp-16", 0.1, cyclist);
+    ASSERT_GT(points, 40) << scenario;
+    EXPECT_GT(removed, 0.9) << scenario << " seed " << seed;  // 0 while the strip counted as still
   }
+}
+
+TEST(GeneratedScenes, AFollowersFacesAreEachTrackedOntoThemselves) {
+  const auto [removed, points] = removedInScenario("following", 2, "vlp-32c-dual", 0.3, "follower");
   ASSERT_GT(points, 100);
-  EXPECT_GT(static_cast<double>(removed) / points, 0.95);  // 0.475 when faces could rise onto each other
+  EXPECT_GT(removed, 0.95);  // 0.475 when faces could rise onto each other
 }
 
 TEST(GeneratedScenes, ClustersCarryEvidenceAndSpeed) {

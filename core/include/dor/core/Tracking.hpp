@@ -101,7 +101,7 @@ struct SweptPoints {
   int observed = 0;  // matched or vacated
   int vacated = 0;
 };
-// `evidence` holds one entry per member.
+// `evidence` holds one entry per member; only its matched and vacated entries count.
 SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
                         const Eigen::Vector3f& translation, float tolerance);
 
