@@ -20,6 +20,16 @@ Eigen::Vector3f centroidOf(const Cloud& cloud, const Indices& members) {
   return sum / static_cast<float>(members.size());
 }
 
+// The lowest and highest x and y of the members.
+std::pair<Eigen::Vector2f, Eigen::Vector2f> horizontalExtent(const Cloud& cloud, const Indices& members) {
+  Eigen::Vector2f lo = Eigen::Vector2f::Constant(INFINITY), hi = -lo;
+  for (int i : members) {
+    const Eigen::Vector2f p = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>();
+    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  }
+  return {lo, hi};
+}
+
 // Spread across the main horizontal axis and its direction; spread < 0 for a cluster that is
 // not tracked at all (too few points, or larger than a vehicle: a facade).
 struct Shape {
@@ -131,15 +141,24 @@ class Registration {
 }  // namespace
 
 ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
-                              const Indices& to, float inlierDistance, const TrackingParams& params) {
+                              const Indices& to, float inlierDistance, const TrackingParams& params,
+                              bool apart) {
   if (from.empty() || to.empty()) return {};
   const Registration registration(fromCloud, from, toCloud, to, inlierDistance, params);
   // Staying put is the null hypothesis: a shift must align clearly more points than none does.
   const ClusterMotion still = registration.scored(Eigen::Vector3f::Zero());
   ClusterMotion best = still;
   const ClusterMotion settled = registration.alignedFrom(Eigen::Vector3f::Zero());
-  for (const ClusterMotion& moved :
-       {settled, registration.alignedFrom(centroidOf(toCloud, to) - centroidOf(fromCloud, from))}) {
+  std::vector<ClusterMotion> starts = {
+      settled, registration.alignedFrom(centroidOf(toCloud, to) - centroidOf(fromCloud, from))};
+  if (apart) {
+    const auto [fromLo, fromHi] = horizontalExtent(fromCloud, from);
+    const auto [toLo, toHi] = horizontalExtent(toCloud, to);
+    for (const float dx : {toLo.x() - fromLo.x(), toHi.x() - fromHi.x()})
+      for (const float dy : {toLo.y() - fromLo.y(), toHi.y() - fromHi.y()})
+        starts.push_back(registration.alignedFrom(Eigen::Vector3f(dx, dy, 0)));
+  }
+  for (const ClusterMotion& moved : starts) {
     const bool alignsMore =
         moved.inlier_share > std::max(best.inlier_share, still.inlier_share + params.min_gain);
     // A slow mover shifts by less than the inlier distance: staying put aligns its points too,
@@ -193,7 +212,8 @@ std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const Cluste
       // Mostly still in place: register against what is there (an object sliding along itself,
       // or the same object clustered differently); otherwise the nearest similar cluster.
       track.partner = inPlacePartner(members);
-      if (track.partner < 0) {
+      const bool apart = track.partner < 0;
+      if (apart) {
         double best = maxShift;
         for (std::size_t j = 0; j < other.clusters.size(); ++j) {
           if (!otherTrackable[j]) continue;
@@ -208,7 +228,7 @@ std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const Cluste
       if (track.partner < 0) continue;
       track.motion = registerCluster(self.cloud, members, other.cloud,
                                      other.clusters[static_cast<std::size_t>(track.partner)],
-                                     inlierDistanceOf(self, members, track.centroid, t), t);
+                                     inlierDistanceOf(self, members, track.centroid, t), t, apart);
     }
   });
   return tracks;

@@ -1,6 +1,8 @@
 // Cluster registration on hand-made clusters.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "dor/core/Tracking.hpp"
 
 using namespace dor;
@@ -39,4 +41,36 @@ TEST(Tracking, ARegistrationMovesAlongTheGroundOnly) {
   EXPECT_GT(ontoBumper.inlier_share, 0.95);
   EXPECT_NEAR(ontoBumper.translation.x(), -3.3f, 0.05f);
   EXPECT_EQ(ontoBumper.translation.z(), 0.f);
+}
+
+// An oncoming truck 3 m nearer in B, which shows 6 m of its side where A showed 2 m: the
+// centroids differ by 1.3 m, not 3, and from there the side slides onto the side. Its front, the
+// side of the extent both frames saw, coincides.
+TEST(Tracking, ClustersApartAreAlsoRegisteredFromTheSidesOfTheirExtents) {
+  // The truck's front across the y axis at `front`, and `side` m of its left side, 3 m tall.
+  auto addTruck = [](Cloud& cloud, float front, float side) {
+    Indices members;
+    auto add = [&](float x, float y) {
+      for (float z = -1.5f; z <= 1.5f + 1e-3f; z += 0.1f) {
+        members.push_back(static_cast<int>(cloud.size()));
+        cloud.push_back(Point(x, y, z));
+      }
+    };
+    for (float y = -1.25f; y <= 1.25f + 1e-3f; y += 0.05f) add(front, y);
+    for (float x = front + 0.05f; x <= front + side + 1e-3f; x += 0.05f) add(x, 1.25f);
+    return members;
+  };
+  Cloud a, b;
+  const Indices truckA = addTruck(a, 30.f, 2.f);
+  const Indices truckB = addTruck(b, 27.f, 6.f);
+  const TrackingParams params;
+  constexpr float inlierDistance = 0.15f;
+
+  const ClusterMotion fromCentroids = registerCluster(a, truckA, b, truckB, inlierDistance, params);
+  EXPECT_GT(std::abs(fromCentroids.translation.x() + 3.f), 0.5f);
+
+  const ClusterMotion fromSides = registerCluster(a, truckA, b, truckB, inlierDistance, params, /*apart=*/true);
+  EXPECT_NEAR(fromSides.translation.x(), -3.f, 0.05f);
+  EXPECT_NEAR(fromSides.translation.y(), 0.f, 0.05f);
+  EXPECT_GT(fromSides.inlier_share, 0.95);
 }

@@ -13,7 +13,11 @@
 namespace dor {
 
 // Translation of one cluster between the frames by trimmed point-to-point ICP on an even sample
-// of tracking.registration_points, tried from no shift and from the centroid shift. No shift is
+// of tracking.registration_points, tried from no shift and from the centroid shift, and for
+// clusters `apart` (a partner found by its centroid, not in place) from each pairing of the
+// sides of their horizontal extents: the part of an object that only one frame saw moves its
+// centroid (an oncoming truck shows more of its side as it nears), while the sides of its extent
+// that both saw (its front) coincide. No shift is
 // the null hypothesis: a shift is kept only when it aligns tracking.min_gain more of the points
 // (a wall seen over different lengths slides along itself and must not look moving), or at
 // least as many with under half the residual (a slow mover, whose points mostly stay within
@@ -32,7 +36,8 @@ struct ClusterMotion {
   Eigen::Vector3f settled = Eigen::Vector3f::Zero();
 };
 ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
-                              const Indices& to, float inlierDistance, const TrackingParams& params);
+                              const Indices& to, float inlierDistance, const TrackingParams& params,
+                              bool apart = false);
 
 // One frame's clusters, as tracking reads them (all in A's coordinates): a cluster's samples are
 // as far apart as the sensor that measured most of it samples.
