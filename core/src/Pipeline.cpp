@@ -221,11 +221,19 @@ std::vector<Evidence> membersEvidence(const Indices& members, const std::vector<
   return out;
 }
 
-// What the decision weighs for cluster k of `fs`.
+// The track of a part split from cluster k (see splitByMotion), in place of k's.
+struct PartTrack {
+  int partner = -1;       // cluster of the other frame, -1 for none
+  ClusterMotion forward;  // the part onto the partner
+  ClusterMotion back;     // the partner onto the part
+};
+
+// What the decision weighs for cluster k of `fs` (or for a part of it, with `part`).
 ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const ClusterSet& other, bool fromA,
                                std::size_t k, const std::vector<Evidence>& sweptEvidenceOf,
                                const std::vector<Evidence>& otherSweptEvidenceOf,
-                               const BackgroundMotion& background, double gap, const PipelineParams& params) {
+                               const BackgroundMotion& background, double gap, const PipelineParams& params,
+                               const PartTrack* part = nullptr) {
   ClusterEvidence e;
   e.points = static_cast<int>(c.indices.size());
   e.observed = c.observed;
@@ -238,7 +246,8 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   const TrackingParams& t = params.change.tracking;
   const FrameStages& fs = self.frame;
   const ClusterTrack& track = self.tracks[k];
-  e.tracked = track.partner >= 0;
+  const int partnerOf = part ? part->partner : track.partner;
+  e.tracked = partnerOf >= 0;
   if (!e.tracked) {
     const Eigen::Vector3f extent = c.max - c.min;
     e.untracked = e.points < t.min_points ? "fewer than " + std::to_string(t.min_points) + " points"
@@ -247,16 +256,19 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
                       : "no partner in the other frame";
     return e;
   }
-  const Eigen::Vector3f& translation = track.motion.translation;  // maps this frame onto the other
+  const ClusterMotion& motion = part ? part->forward : track.motion;
+  const Eigen::Vector3f& translation = motion.translation;  // maps this frame onto the other
   // As a motion from A to B, against the background's.
   e.shift = (fromA ? translation : Eigen::Vector3f(-translation)).head<2>() - background.shift;
-  e.aligned_share = track.motion.inlier_share;
-  e.face_normal = track.face_normal;
-  e.mutual = mutualPartner(self.tracks, other.tracks, k);
+  e.aligned_share = motion.inlier_share;
+  e.face_normal = part ? Eigen::Vector2f::Zero() : track.face_normal;
+  // A part split from its cluster is checked by its partner registered back onto it.
+  e.mutual = part || mutualPartner(self.tracks, other.tracks, k);
   if (e.mutual) {
-    const ClusterMotion& back = other.tracks[static_cast<std::size_t>(track.partner)].motion;
-    e.reverse_error = (translation + back.translation).head<2>().norm();
-    e.reverse_aligned_share = back.inlier_share;
+    const ClusterMotion& reverse =
+        part ? part->back : other.tracks[static_cast<std::size_t>(track.partner)].motion;
+    e.reverse_error = (translation + reverse.translation).head<2>().norm();
+    e.reverse_aligned_share = reverse.inlier_share;
   }
   // The places its registered translation left, and where its partner's did: the evidence was
   // taken through the same B-to-A transform, so the translation to test is the registered one,
@@ -267,12 +279,13 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
       sweptPoints(*fs.judged, c.indices, membersEvidence(c.indices, sweptEvidenceOf), translation, tolerance);
   e.swept_observed = left.observed;
   e.swept_vacated = left.vacated;
-  if (e.mutual) {
-    const ClusterTrack& back = other.tracks[static_cast<std::size_t>(track.partner)];
+  // (Where a split part's partner arrived is not asked: the partner may hold more than the part.)
+  if (e.mutual && !part) {
+    const ClusterTrack& partnerTrack = other.tracks[static_cast<std::size_t>(track.partner)];
     const Indices& partner = other.clusters[static_cast<std::size_t>(track.partner)];
     const SweptPoints arrived =
         sweptPoints(*other.frame.judged, partner, membersEvidence(partner, otherSweptEvidenceOf),
-                    back.motion.translation, tolerance);
+                    partnerTrack.motion.translation, tolerance);
     e.arrival_observed = arrived.observed;
     e.arrival_vacated = arrived.vacated;
   }
@@ -579,23 +592,25 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       int partnerPoint = -1;
       Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // registered onto the other frame
     };
-    auto judge = [&](int f, const ClusterSet& self, const ClusterSet& other, std::size_t k) {
+    auto judge = [&](int f, const ClusterSet& self, const ClusterSet& other, std::size_t k,
+                     const Indices* members = nullptr, const PartTrack* part = nullptr) {
       Judged j;
       Cluster& c = j.cluster;
       const auto& evidenceOf = evidence[static_cast<std::size_t>(f)];
-      c.indices = self.clusters[k];
+      c.indices = members ? *members : self.clusters[k];
       describePoints(c, *self.frame.judged, evidenceOf);
       c.range = (c.centroid - A.origin).norm();
       const ClusterEvidence e =
           gatherEvidence(c, self, other, f == 0, k, sweptEvidence[static_cast<std::size_t>(f)],
-                         sweptEvidence[static_cast<std::size_t>(1 - f)], background, gap, params);
+                         sweptEvidence[static_cast<std::size_t>(1 - f)], background, gap, params, part);
       if (e.tracked) {
-        const ClusterTrack& track = self.tracks[k];
-        j.partnerPoint = other.clusters[static_cast<std::size_t>(track.partner)].front();
-        j.translation = track.motion.translation;
-        c.displacement = f == 0 ? track.motion.translation : Eigen::Vector3f(-track.motion.translation);
+        const int partner = part ? part->partner : self.tracks[k].partner;
+        const ClusterMotion& motion = part ? part->forward : self.tracks[k].motion;
+        j.partnerPoint = other.clusters[static_cast<std::size_t>(partner)].front();
+        j.translation = motion.translation;
+        c.displacement = f == 0 ? motion.translation : Eigen::Vector3f(-motion.translation);
         c.displacement.head<2>() -= background.shift;
-        c.aligned_share = track.motion.inlier_share;
+        c.aligned_share = motion.inlier_share;
       }
       ClusterDecision decision = decideCluster(e, params.decision);
       c.speed = decision.speed;
@@ -612,6 +627,117 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       c.rule = std::move(decision.rule);
       c.reason = std::move(decision.reason);
       return j;
+    };
+    // Per frame, the cluster of each point (-1: none).
+    std::array<std::vector<int>, 2> clusterOf;
+    for (int f = 0; f < 2; ++f) {
+      const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
+      clusterOf[static_cast<std::size_t>(f)].assign(fs.cloud->size(), -1);
+      for (std::size_t c = 0; c < fs.clusters.size(); ++c)
+        for (int i : fs.clusters[c])
+          clusterOf[static_cast<std::size_t>(f)][static_cast<std::size_t>(i)] = static_cast<int>(c);
+    }
+    // A kept cluster whose registration carries part of it onto its partner while the rest stays
+    // by points of the other frame outside that partner: a mover touching a parked car or a wall
+    // in this frame, beside which its partner holds something else (a mover sliding along itself
+    // stays near its partner's points, not near others'). Each part is registered on its own, the
+    // carried one onto the partner and back, the rest in place onto the cluster holding the points
+    // it stays by; where the carried part is then seen moving and the rest is not, the cluster is
+    // split in two.
+    const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
+    auto splitByMotion = [&](int f, const ClusterSet& self, const ClusterSet& other, std::size_t k,
+                             const Judged& all) -> std::vector<Judged> {
+      const ClusterTrack& track = self.tracks[k];
+      if (!params.change.visibility.enabled || all.cluster.dynamic || track.partner < 0 ||
+          track.motion.translation.head<2>().norm() <= tolerance)
+        return {};
+      const Cloud& cloud = *self.frame.judged;
+      const Cloud& otherCloud = *other.frame.judged;
+      const Indices& members = self.clusters[k];
+      const Indices& partnerMembers = other.clusters[static_cast<std::size_t>(track.partner)];
+      const PointIndex partner(otherCloud, partnerMembers);
+      // The other frame's non-ground points around the cluster, outside its partner.
+      Eigen::Vector3f low = Eigen::Vector3f::Constant(INFINITY), high = -low;
+      for (int i : members) {
+        low = low.cwiseMin(cloud[static_cast<std::size_t>(i)].getVector3fMap());
+        high = high.cwiseMax(cloud[static_cast<std::size_t>(i)].getVector3fMap());
+      }
+      low.array() -= tolerance, high.array() += tolerance;
+      std::vector<char> inPartner(otherCloud.size(), 0);
+      for (int i : partnerMembers) inPartner[static_cast<std::size_t>(i)] = 1;
+      Indices around;
+      for (int i : other.frame.ground.rest) {
+        const Eigen::Vector3f q = otherCloud[static_cast<std::size_t>(i)].getVector3fMap();
+        if (!inPartner[static_cast<std::size_t>(i)] && (q.array() >= low.array()).all() &&
+            (q.array() <= high.array()).all())
+          around.push_back(i);
+      }
+      const PointIndex besides(otherCloud, around);
+      // Each point with the hypothesis that puts it nearer a point of the other frame.
+      Indices carried, stays, neither;
+      std::map<int, int> staysBy;  // points of `stays` by the other frame's cluster they stay by
+      for (int i : members) {
+        const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+        const PointIndex::Neighbour moved = partner.nearestWithin(p + track.motion.translation, tolerance);
+        const PointIndex::Neighbour still = besides.nearestWithin(p, tolerance);
+        if (moved.index >= 0 && (still.index < 0 || moved.distance2 <= still.distance2)) {
+          carried.push_back(i);
+        } else if (still.index >= 0) {
+          stays.push_back(i);
+          ++staysBy[clusterOf[static_cast<std::size_t>(1 - f)][static_cast<std::size_t>(still.index)]];
+        } else {
+          neither.push_back(i);
+        }
+      }
+      // Each part is judged by its own registration: as large as tracking takes.
+      const auto minPoints = static_cast<std::size_t>(params.change.tracking.min_points);
+      if (carried.size() < minPoints || stays.size() < minPoints) return {};
+      // What neither explains goes with the nearer part.
+      {
+        const PointIndex carriedIndex(cloud, carried), staysIndex(cloud, stays);
+        for (int i : neither) {
+          const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+          const float toCarried = carriedIndex.nearestWithin(p, INFINITY).distance2;
+          const float toStays = staysIndex.nearestWithin(p, INFINITY).distance2;
+          (toCarried <= toStays ? carried : stays).push_back(i);
+        }
+      }
+      std::sort(carried.begin(), carried.end());
+      std::sort(stays.begin(), stays.end());
+      const ClusteredFrame selfFrame{cloud, self.clusters, self.frame.judgedSensors, self.frame.resolution};
+      const ClusteredFrame otherFrame{otherCloud, other.clusters, other.frame.judgedSensors,
+                                      other.frame.resolution};
+      const TrackingParams& t = params.change.tracking;
+      PartTrack moving;
+      moving.partner = track.partner;
+      moving.forward =
+          registerClusterFrom(selfFrame, carried, otherCloud, partnerMembers, track.motion.translation, t);
+      moving.back =
+          registerClusterFrom(otherFrame, partnerMembers, cloud, carried, -moving.forward.translation, t);
+      Judged mover = judge(f, self, other, k, &carried, &moving);
+      if (!seenMoving(mover.cluster)) return {};
+      PartTrack inPlace;  // onto the cluster it stays by (-1: by no cluster's points)
+      inPlace.partner = std::max_element(staysBy.begin(), staysBy.end(), [](const auto& x, const auto& y) {
+                          return x.second < y.second;
+                        })->first;
+      if (inPlace.partner >= 0) {
+        const Indices& by = other.clusters[static_cast<std::size_t>(inPlace.partner)];
+        inPlace.forward = registerClusterFrom(selfFrame, stays, otherCloud, by, Eigen::Vector3f::Zero(), t);
+        inPlace.back = registerClusterFrom(otherFrame, by, cloud, stays, -inPlace.forward.translation, t);
+      }
+      Judged rest = judge(f, self, other, k, &stays, &inPlace);
+      if (rest.cluster.dynamic) return {};  // both moved: one object, its parts seen differently
+      char why[240];
+      std::snprintf(
+          why, sizeof why,
+          "split from a cluster of %zu points: %zu its registration carries onto its partner, %zu stay "
+          "by other points of the other frame; ",
+          members.size(), carried.size(), stays.size());
+      mover.cluster.rule = "split by motion, " + mover.cluster.rule;
+      rest.cluster.rule = "split by motion, " + rest.cluster.rule;
+      mover.cluster.reason = why + mover.cluster.reason;
+      rest.cluster.reason = why + rest.cluster.reason;
+      return {std::move(mover), std::move(rest)};
     };
     std::array<std::vector<Judged>, 2> judged;
     for (int f = 0; f < 2; ++f) {
@@ -652,7 +778,12 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
                  });
         });
         if (!cut) {
-          judged[static_cast<std::size_t>(f)].push_back(std::move(all));
+          std::vector<Judged> byMotion = splitByMotion(f, whole, otherWhole, k, all);
+          if (byMotion.empty()) {
+            judged[static_cast<std::size_t>(f)].push_back(std::move(all));
+          } else {
+            for (Judged& j : byMotion) judged[static_cast<std::size_t>(f)].push_back(std::move(j));
+          }
           continue;
         }
         addFragments(split, all.cluster.indices, *fs.judged);
@@ -700,7 +831,6 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     // Of a match's matched points, those a point the other frame kept is within the match
     // tolerance of: not one removed as moving (the mover, another view of a mover), nor the ground,
     // which lies under an object whether it moved or not.
-    const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
     auto stayed = [&](const Cluster& match) {
       const FrameStages& self = s.frames[static_cast<std::size_t>(match.frame)];
       const FrameStages& other = s.frames[static_cast<std::size_t>(1 - match.frame)];

@@ -171,6 +171,15 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
   return best;
 }
 
+ClusterMotion registerClusterFrom(const ClusteredFrame& fromFrame, const Indices& from, const Cloud& toCloud,
+                                  const Indices& to, const Eigen::Vector3f& start, const TrackingParams& params) {
+  if (from.empty() || to.empty()) return {};
+  const Registration registration(
+      fromFrame.cloud, from, toCloud, to,
+      inlierDistanceOf(fromFrame, from, centroidOf(fromFrame.cloud, from), params), params);
+  return registration.alignedFrom(start);
+}
+
 std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const ClusteredFrame& other,
                                         double maxShift, const ChangeParams& params) {
   const TrackingParams& t = params.tracking;

@@ -220,6 +220,38 @@ TEST(GeneratedScenes, ASparseSensorsCyclistIsRemovedAtATenthOfASecond) {
   }
 }
 
+// A car squeezing past parked cars within 0.1 to 0.3 m is one cluster with the parked car beside
+// it in each frame, a different one in each. B's cluster registers onto A's with the car's
+// motion: the points that motion carries onto A's cluster are the car, those that stay by
+// other points of A are the parked car. Split there, the car is removed (then cut out of A's
+// cluster where it was) and the parked car kept, each saying why.
+TEST(GeneratedScenes, AMoverTouchingAParkedCarIsSplitFromItByItsMotion) {
+  const auto seq =
+      sim::generateScenario("parked-beside-movers", 102, sim::sensorProfile("hdl-64e"), {0.0, 0.5});
+  FramePair pair;
+  pair.a = seq.frames[0].frame;
+  pair.b = seq.frames[1].frame;
+  pair.b_to_a = seq.transformBToA(0, 1);
+  const auto result = runPipeline(pair, PipelineParams{});
+  const std::uint32_t car = objectNamed(seq, "car-squeezing").instance;
+  int removed = 0, points = 0;
+  for (std::size_t i = 0; i < seq.frames[0].labels.size(); ++i) {
+    if (seq.frames[0].labels[i] >> 16 != car) continue;
+    removed += result.a.labels[i] == static_cast<std::uint8_t>(PointLabel::Dynamic);
+    ++points;
+  }
+  ASSERT_GT(points, 500);
+  EXPECT_GT(static_cast<double>(removed) / points, 0.7);  // 0 when judged with the parked car
+  int splitRemoved = 0, splitKept = 0;
+  for (const auto& c : result.clusters) {
+    if (c.reason.find("its registration carries onto its partner") == std::string::npos) continue;
+    (c.dynamic ? splitRemoved : splitKept)++;
+    EXPECT_EQ(c.rule.rfind("split by motion", 0), 0u) << c.rule;
+  }
+  EXPECT_GE(splitRemoved, 1);
+  EXPECT_GE(splitKept, 1);
+}
+
 TEST(GeneratedScenes, AFollowersFacesAreEachTrackedOntoThemselves) {
   const auto [removed, points] = removedInScenario("following", 2, "vlp-32c-dual", 0.3, "follower");
   ASSERT_GT(points, 100);

@@ -48,6 +48,11 @@ struct ClusteredFrame {
   const std::vector<ScanResolution>& resolutions;  // per sensor
 };
 
+// The registration of `from` onto `to` from `start` alone, with the inlier distance trackClusters
+// gives `from`: a check of a motion found the other way.
+ClusterMotion registerClusterFrom(const ClusteredFrame& fromFrame, const Indices& from, const Cloud& toCloud,
+                                  const Indices& to, const Eigen::Vector3f& start, const TrackingParams& params);
+
 struct ClusterTrack {
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
   int partner = -1;      // cluster of the other frame it was registered onto, -1 for none
