@@ -261,6 +261,7 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   // As a motion from A to B, against the background's.
   e.shift = (fromA ? translation : Eigen::Vector3f(-translation)).head<2>() - background.shift;
   e.aligned_share = motion.inlier_share;
+  // (A part's own shape is not measured: its motion counts whole, as far as its swept places confirm.)
   e.face_normal = part ? Eigen::Vector2f::Zero() : track.face_normal;
   // A part split from its cluster is checked by its partner registered back onto it.
   e.mutual = part || mutualPartner(self.tracks, other.tracks, k);
