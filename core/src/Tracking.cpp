@@ -39,12 +39,10 @@ struct Shape {
 
 Shape shapeOf(const Cloud& cloud, const Indices& members, const TrackingParams& params) {
   if (static_cast<int>(members.size()) < params.min_points) return {};
-  Eigen::Vector2f lo = Eigen::Vector2f::Constant(INFINITY), hi = -lo, mean = Eigen::Vector2f::Zero();
-  for (int i : members) {
-    const Eigen::Vector2f p = cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>();
-    lo = lo.cwiseMin(p), hi = hi.cwiseMax(p), mean += p;
-  }
+  const auto [lo, hi] = horizontalExtent(cloud, members);
   if ((hi - lo).maxCoeff() > params.max_extent) return {};
+  Eigen::Vector2f mean = Eigen::Vector2f::Zero();
+  for (int i : members) mean += cloud[static_cast<std::size_t>(i)].getVector3fMap().head<2>();
   mean /= static_cast<float>(members.size());
   Eigen::Matrix2f covariance = Eigen::Matrix2f::Zero();
   for (int i : members) {
@@ -172,7 +170,8 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
 }
 
 ClusterMotion registerClusterFrom(const ClusteredFrame& fromFrame, const Indices& from, const Cloud& toCloud,
-                                  const Indices& to, const Eigen::Vector3f& start, const TrackingParams& params) {
+                                  const Indices& to, const Eigen::Vector3f& start,
+                                  const TrackingParams& params) {
   if (from.empty() || to.empty()) return {};
   const Registration registration(
       fromFrame.cloud, from, toCloud, to,
