@@ -658,19 +658,14 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       const Indices& partnerMembers = other.clusters[static_cast<std::size_t>(track.partner)];
       const PointIndex partner(otherCloud, partnerMembers);
       // The other frame's non-ground points around the cluster, outside its partner.
-      Eigen::Vector3f low = Eigen::Vector3f::Constant(INFINITY), high = -low;
-      for (int i : members) {
-        low = low.cwiseMin(cloud[static_cast<std::size_t>(i)].getVector3fMap());
-        high = high.cwiseMax(cloud[static_cast<std::size_t>(i)].getVector3fMap());
-      }
-      low.array() -= tolerance, high.array() += tolerance;
-      std::vector<char> inPartner(otherCloud.size(), 0);
-      for (int i : partnerMembers) inPartner[static_cast<std::size_t>(i)] = 1;
+      const Eigen::Vector3f low = all.cluster.min.array() - tolerance,
+                            high = all.cluster.max.array() + tolerance;
+      const std::vector<int>& otherClusterOf = clusterOf[static_cast<std::size_t>(1 - f)];
       Indices around;
       for (int i : other.frame.ground.rest) {
         const Eigen::Vector3f q = otherCloud[static_cast<std::size_t>(i)].getVector3fMap();
-        if (!inPartner[static_cast<std::size_t>(i)] && (q.array() >= low.array()).all() &&
-            (q.array() <= high.array()).all())
+        if (otherClusterOf[static_cast<std::size_t>(i)] != track.partner &&
+            (q.array() >= low.array()).all() && (q.array() <= high.array()).all())
           around.push_back(i);
       }
       const PointIndex besides(otherCloud, around);
@@ -685,7 +680,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           carried.push_back(i);
         } else if (still.index >= 0) {
           stays.push_back(i);
-          ++staysBy[clusterOf[static_cast<std::size_t>(1 - f)][static_cast<std::size_t>(still.index)]];
+          ++staysBy[otherClusterOf[static_cast<std::size_t>(still.index)]];
         } else {
           neither.push_back(i);
         }
