@@ -102,7 +102,8 @@ struct FrameStages {
   std::shared_ptr<const SensorImages> image;  // of `judged`'s inliers: what the other frame is judged against
   std::vector<char> matched;       // per point of `ground.rest`: the other frame has one within the tolerance
   std::vector<Evidence> evidence;  // per point of `ground.rest`, by position
-  std::vector<ClusterTrack> tracks;  // per cluster
+  std::shared_ptr<const PointIndex> restIndex;  // of `judged`'s `ground.rest`: nearest-point questions
+  std::vector<ClusterTrack> tracks;             // per cluster
   // The clusters cut at cluster.split_tolerance (none when it is 0), and their tracks.
   std::vector<Indices> parts;
   std::vector<ClusterTrack> partTracks;
@@ -276,8 +277,8 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   // background included.
   const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
   e.registered_shift = translation.head<2>().norm();
-  const SweptPoints left =
-      sweptPoints(*fs.judged, c.indices, membersEvidence(c.indices, sweptEvidenceOf), translation, tolerance);
+  const SweptPoints left = sweptPoints(*fs.judged, c.indices, membersEvidence(c.indices, sweptEvidenceOf),
+                                       translation, tolerance, *other.frame.judged, *other.frame.restIndex);
   e.swept_observed = left.observed;
   e.swept_vacated = left.vacated;
   // (Where a split part's partner arrived is not asked: the partner may hold more than the part.)
@@ -286,7 +287,7 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
     const Indices& partner = other.clusters[static_cast<std::size_t>(track.partner)];
     const SweptPoints arrived =
         sweptPoints(*other.frame.judged, partner, membersEvidence(partner, otherSweptEvidenceOf),
-                    partnerTrack.motion.translation, tolerance);
+                    partnerTrack.motion.translation, tolerance, *fs.judged, *fs.restIndex);
     e.arrival_observed = arrived.observed;
     e.arrival_vacated = arrived.vacated;
   }
@@ -552,6 +553,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         judgeBoth();
       }
     }
+    tbb::parallel_invoke([&] { A.restIndex = std::make_shared<const PointIndex>(*A.judged, A.ground.rest); },
+                         [&] { B.restIndex = std::make_shared<const PointIndex>(*B.judged, B.ground.rest); });
   };
 
   if (start < 4) s.changeDone.reset();
@@ -742,7 +745,6 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       const ClusterSet whole{fs, fs.clusters, fs.tracks}, otherWhole{other, other.clusters, other.tracks};
       const ClusterSet parts{fs, fs.parts, fs.partTracks}, otherParts{other, other.parts, other.partTracks};
       const auto partsOf = partsOfClusters(fs, fs.cloud->size());
-      std::unique_ptr<PointIndex> otherPoints;  // built when a split needs it
       for (std::size_t k = 0; k < fs.clusters.size(); ++k) {
         Judged all = judge(f, whole, otherWhole, k);
         std::vector<Judged> split;
@@ -760,12 +762,11 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
             return true;
           const Cue* motion = findCue(j.cluster, "motion");
           if (!motion || motion->vote >= 0) return false;
-          if (!otherPoints) otherPoints = std::make_unique<PointIndex>(*other.judged, other.ground.rest);
           const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
-          const double still =
-              alignedShare(*fs.judged, j.cluster.indices, *otherPoints, Eigen::Vector3f::Zero(), tolerance);
+          const double still = alignedShare(*fs.judged, j.cluster.indices, *other.restIndex,
+                                            Eigen::Vector3f::Zero(), tolerance);
           const double carried =
-              alignedShare(*fs.judged, j.cluster.indices, *otherPoints, mover.translation, tolerance);
+              alignedShare(*fs.judged, j.cluster.indices, *other.restIndex, mover.translation, tolerance);
           return still - carried >= params.change.tracking.min_gain;
         };
         const bool cut = std::any_of(split.begin(), split.end(), [&](const Judged& mover) {

@@ -401,7 +401,8 @@ Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const s
 }
 
 SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
-                        const Eigen::Vector3f& translation, float tolerance) {
+                        const Eigen::Vector3f& translation, float tolerance, const Cloud& otherCloud,
+                        const PointIndex& otherPoints) {
   SweptPoints swept;
   if (translation.norm() <= tolerance) return swept;
   Cloud moved;
@@ -416,9 +417,16 @@ SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::v
   const PointIndex index(moved, all);
   for (std::size_t k = 0; k < members.size(); ++k) {
     if (evidence[k] != Evidence::Matched && evidence[k] != Evidence::Vacated) continue;
-    if (index.nearestWithin(cloud[static_cast<std::size_t>(members[k])].getVector3fMap(), tolerance).index >=
-        0)
-      continue;
+    const Eigen::Vector3f p = cloud[static_cast<std::size_t>(members[k])].getVector3fMap();
+    if (index.nearestWithin(p, tolerance).index >= 0) continue;
+    if (evidence[k] == Evidence::Matched) {
+      const PointIndex::Neighbour seen = otherPoints.nearestWithin(p, tolerance);
+      if (seen.index >= 0) {
+        const Eigen::Vector3f q = otherCloud[static_cast<std::size_t>(seen.index)].getVector3fMap();
+        const PointIndex::Neighbour moved = index.nearestWithin(q, tolerance);
+        if (moved.index >= 0 && moved.distance2 < seen.distance2) continue;
+      }
+    }
     ++swept.observed;
     swept.vacated += evidence[k] == Evidence::Vacated;
   }

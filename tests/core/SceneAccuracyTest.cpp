@@ -203,8 +203,6 @@ TEST(GeneratedScenes, ATruckAlongsideIsRemovedAndTheParkedCarsItHidesAreKept) {
   }
 }
 
-// A car following a dual VLP-32C rig shows two faces 1.4 m apart (bumper and windscreen), each a
-// cluster; it gains 3.3 m in 0.3 s, so the nearest face of the other frame is the other one.
 // On a VLP-16 (rows 2 deg apart) a cyclist 10 m away moves 0.4 to 0.5 m in 0.1 s, little more
 // than the visibility margin: the other frame's return on the ray through the strip it left is
 // the cyclist itself. That strip, matched along the ray with no point within the match tolerance,
@@ -217,6 +215,19 @@ TEST(GeneratedScenes, ASparseSensorsCyclistIsRemovedAtATenthOfASecond) {
     const auto [removed, points] = removedInScenario(scenario, seed, "vlp-16", 0.1, cyclist);
     ASSERT_GT(points, 40) << scenario;
     EXPECT_GT(removed, 0.9) << scenario << " seed " << seed;  // 0 while the strip counted as still
+  }
+}
+
+// Walkers two abreast 1.2 m apart move 0.36 m in 0.3 s, little more than the match tolerance:
+// of the places a pair left and where it arrived, 24 of 54 hold in the other frame a point of
+// the same pair a little short of where the registration put it. Such a point, nearer the moved
+// pair than the place, is the walker itself and no sign it stayed; counted as seen still, it kept
+// the pair.
+TEST(GeneratedScenes, AWalkersPlaceSeenFilledByTheWalkerItselfIsNoSignItStayed) {
+  for (const char* walker : {"walker-3", "walker-5"}) {
+    const auto [removed, points] = removedInScenario("pedestrian-group", 3, "vlp-32c-dual", 0.3, walker);
+    ASSERT_GT(points, 50) << walker;
+    EXPECT_GT(removed, 0.9) << walker;  // 0 while those places counted as seen still
   }
 }
 
@@ -252,6 +263,8 @@ TEST(GeneratedScenes, AMoverTouchingAParkedCarIsSplitFromItByItsMotion) {
   EXPECT_GE(splitKept, 1);
 }
 
+// A car following a dual VLP-32C rig shows two faces 1.4 m apart (bumper and windscreen), each a
+// cluster; it gains 3.3 m in 0.3 s, so the nearest face of the other frame is the other one.
 TEST(GeneratedScenes, AFollowersFacesAreEachTrackedOntoThemselves) {
   const auto [removed, points] = removedInScenario("following", 2, "vlp-32c-dual", 0.3, "follower");
   ASSERT_GT(points, 100);

@@ -69,8 +69,34 @@ TEST(Tracking, ClustersApartAreAlsoRegisteredFromTheSidesOfTheirExtents) {
   const ClusterMotion fromCentroids = registerCluster(a, truckA, b, truckB, inlierDistance, params);
   EXPECT_GT(std::abs(fromCentroids.translation.x() + 3.f), 0.5f);
 
-  const ClusterMotion fromSides = registerCluster(a, truckA, b, truckB, inlierDistance, params, /*apart=*/true);
+  const ClusterMotion fromSides =
+      registerCluster(a, truckA, b, truckB, inlierDistance, params, /*apart=*/true);
   EXPECT_NEAR(fromSides.translation.x(), -3.f, 0.05f);
   EXPECT_NEAR(fromSides.translation.y(), 0.f, 0.05f);
   EXPECT_GT(fromSides.inlier_share, 0.95);
+}
+
+// A face 0.35 m on in the other frame's registration: each place it left is seen in the other
+// frame. Where the point seen there is the face itself, standing, the place counts as seen
+// still; where it is a point nearer the moved face than the place (the object itself, seen a
+// little short of where the registration put it), the place is no evidence either way.
+TEST(Tracking, APlaceLeftCountsAsSeenStillOnlyWhereStandingExplainsWhatIsSeenThere) {
+  Cloud a;
+  const Indices face = addFace(a, 10.f, -1.f, 0.f);
+  const std::vector<Evidence> matched(face.size(), Evidence::Matched);
+  const Eigen::Vector3f shift(0.35f, 0.f, 0.f);
+  constexpr float tolerance = 0.3f;
+
+  Cloud standing;
+  const Indices standingFace = addFace(standing, 10.f, -1.f, 0.f);
+  const SweptPoints still =
+      sweptPoints(a, face, matched, shift, tolerance, standing, PointIndex(standing, standingFace));
+  EXPECT_EQ(still.observed, static_cast<int>(face.size()));
+  EXPECT_EQ(still.vacated, 0);
+
+  Cloud moved;
+  const Indices movedFace = addFace(moved, 10.2f, -1.f, 0.f);
+  const SweptPoints itself =
+      sweptPoints(a, face, matched, shift, tolerance, moved, PointIndex(moved, movedFace));
+  EXPECT_EQ(itself.observed, 0);
 }

@@ -5,6 +5,7 @@
 
 #include "dor/core/Frame.hpp"
 #include "dor/core/Params.hpp"
+#include "dor/core/PointIndex.hpp"
 #include "dor/core/SensorRig.hpp"
 #include "dor/core/Stages.hpp"
 
@@ -51,7 +52,8 @@ struct ClusteredFrame {
 // The registration of `from` onto `to` from `start` alone, with the inlier distance trackClusters
 // gives `from`: a check of a motion found the other way.
 ClusterMotion registerClusterFrom(const ClusteredFrame& fromFrame, const Indices& from, const Cloud& toCloud,
-                                  const Indices& to, const Eigen::Vector3f& start, const TrackingParams& params);
+                                  const Indices& to, const Eigen::Vector3f& start,
+                                  const TrackingParams& params);
 
 struct ClusterTrack {
   Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
@@ -111,8 +113,12 @@ struct SweptPoints {
   int observed = 0;  // matched or vacated
   int vacated = 0;
 };
-// `evidence` holds one entry per member; only its matched and vacated entries count.
+// `evidence` holds one entry per member; only its matched and vacated entries count. A matched
+// place counts only where the nearest point of the other frame there (`otherPoints`, of
+// `otherCloud`) is nearer the place than the moved cluster: one nearer the moved cluster is the
+// object itself, seen a little short of where the registration put it, no sign that it stayed.
 SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
-                        const Eigen::Vector3f& translation, float tolerance);
+                        const Eigen::Vector3f& translation, float tolerance, const Cloud& otherCloud,
+                        const PointIndex& otherPoints);
 
 }  // namespace dor
