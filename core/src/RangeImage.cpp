@@ -48,7 +48,6 @@ RangeImage::RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::
   for (std::size_t c = 1; c < cellStart_.size(); ++c) cellStart_[c] += cellStart_[c - 1];
   const std::size_t n = cellStart_.back();
   x_.resize(n), y_.resize(n), z_.resize(n);
-  nearest_.assign(cellStart_.size() - 1, INFINITY);
   std::vector<std::uint32_t> next(cellStart_.begin(), cellStart_.end() - 1);
   for (std::size_t k = 0; k < indices.size(); ++k) {
     if (cellOfPoint[k] < 0) continue;
@@ -56,7 +55,6 @@ RangeImage::RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::
     const std::uint32_t slot = next[c]++;
     const Eigen::Vector3f p = cloud[static_cast<std::size_t>(indices[k])].getVector3fMap();
     x_[slot] = p.x(), y_[slot] = p.y(), z_[slot] = p.z();
-    nearest_[c] = std::min(nearest_[c], rangeTo(p));
   }
 }
 
@@ -71,13 +69,26 @@ bool RangeImage::cellOf(const Eigen::Vector3f& p, int& row, int& col) const {
   return true;
 }
 
-float RangeImage::nearestAround(const Eigen::Vector3f& p, int window) const {
+float RangeImage::nearestAround(const Eigen::Vector3f& p, int window, float maxOffset) const {
   int row, col;
   if (rowCount_ == 0 || !cellOf(p, row, col)) return INFINITY;
+  const Eigen::Vector3f d = p - origin_;
+  const float range = d.norm();
+  const float elevation = std::atan2(d.z(), std::hypot(d.x(), d.y()));
+  const float reach = range > maxOffset ? static_cast<float>(std::asin(maxOffset / range) + kAngleSlack)
+                                        : static_cast<float>(M_PI);
   float nearest = INFINITY;
   for (int r = std::max(firstRow_, row - window); r <= std::min(firstRow_ + rowCount_ - 1, row + window); ++r)
-    for (int dc = -window; dc <= window; ++dc)
-      nearest = std::min(nearest, nearest_[cell(r, (col + dc + cols_) % cols_)]);
+    for (int dc = -window; dc <= window; ++dc) {
+      const std::size_t c = cell(r, (col + dc + cols_) % cols_);
+      // Only returns whose rays pass within maxOffset of p: a sparse scanner's next beam (2 deg
+      // on, 0.8 m off at 23 m) saw another place.
+      for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
+        const Eigen::Vector3f q = Eigen::Vector3f(x_[i], y_[i], z_[i]) - origin_;
+        if (std::abs(std::atan2(q.z(), std::hypot(q.x(), q.y())) - elevation) <= reach)
+          nearest = std::min(nearest, q.norm());
+      }
+    }
   return nearest;
 }
 

@@ -256,7 +256,8 @@ std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& quer
   enum Seen { Nothing, Through, Nearer, There };
   const auto seenBy = [&](const RangeImage& image, const Eigen::Vector3f& p) {
     const float range = image.rangeTo(p);
-    const float seen = image.nearestAround(p, params.visibility.image_window);
+    const float seen = image.nearestAround(p, params.visibility.image_window,
+                                           static_cast<float>(params.visibility.match_tolerance));
     const float margin =
         static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range);
     if (!std::isfinite(seen)) return Nothing;

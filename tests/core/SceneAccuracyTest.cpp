@@ -218,6 +218,22 @@ TEST(GeneratedScenes, ASparseSensorsCyclistIsRemovedAtATenthOfASecond) {
   }
 }
 
+// On a VLP-16 a car 23 m ahead, driving away at 10 m/s, shows two lines 0.9 m apart (bumper and
+// rear window). In the other frame the beam below a line of A's lands on the car's new place,
+// about as far from the sensor as A's line: counted, it made A's line "seen there" from a ray
+// 0.8 m below it. Only returns whose rays pass within the match tolerance count, and A's place
+// is seen through.
+TEST(GeneratedScenes, ASparseSensorsCarAheadIsSeenGoneFromItsPlace) {
+  for (const auto& [scenario, seed, car] :
+       {std::tuple<const char*, std::uint32_t, const char*>{"ego-slow", 3, "car-ahead"},
+        {"ego-standing", 2, "car-ahead"},
+        {"ego-turning", 3, "car-leaving"}}) {
+    const auto [removed, points] = removedInScenario(scenario, seed, "vlp-16", 0.1, car);
+    ASSERT_GT(points, 30) << scenario;
+    EXPECT_GT(removed, 0.9) << scenario << " seed " << seed;  // 0 with the next beam counted
+  }
+}
+
 // Walkers two abreast 1.2 m apart move 0.36 m in 0.3 s, little more than the match tolerance:
 // of the places a pair left and where it arrived, 24 of 54 hold in the other frame a point of
 // the same pair a little short of where the registration put it. Such a point, nearer the moved

@@ -234,16 +234,37 @@ TEST(Stages, APavementBetweenSparseBeamsIsNotSeenThrough) {
   EXPECT_EQ(std::count(pavementEnd, evidence.end(), Evidence::Vacated), evidence.end() - pavementEnd);
 }
 
+// Rows 2 deg apart, as a VLP-16's beams: at 23 m the next row's ray passes 0.8 m from a point,
+// and its return says nothing of that place; a return whose ray passes 8 cm from it does.
+TEST(Stages, RangeImageCountsOtherRowsOnlyWhereTheirRaysPassNearThePoint) {
+  constexpr double kDeg = M_PI / 180;
+  ScanResolution sparse;
+  sparse.elevation_rad = 2 * kDeg;
+  auto at = [](double range, double elevationDeg) {
+    const double e = elevationDeg * M_PI / 180;
+    return Point{static_cast<float>(range * std::cos(e)), 0, static_cast<float>(range * std::sin(e)), 0};
+  };
+  Cloud farRow, nearRow;
+  farRow.push_back(at(24, -1.9));   // the row below p's, its ray 0.8 m below p
+  nearRow.push_back(at(24, -0.1));  // the row below too, its ray 8 cm below p
+  const RangeImage far(farRow, finiteIndices(farRow), {0, 0, 0}, sparse);
+  const RangeImage near(nearRow, finiteIndices(nearRow), {0, 0, 0}, sparse);
+  const Point p = at(23, 0.1);
+  EXPECT_TRUE(std::isinf(far.nearestAround(p.getVector3fMap(), 1, 0.3f)));
+  EXPECT_FLOAT_EQ(far.nearestAround(p.getVector3fMap(), 1, 1.0f), 24.f);
+  EXPECT_FLOAT_EQ(near.nearestAround(p.getVector3fMap(), 1, 0.3f), 24.f);
+}
+
 TEST(Stages, RangeImageKeepsTheNearestReturnPerCell) {
   Cloud c;
   c.push_back(Point{10, 0, 0, 0});
   c.push_back(Point{5, 0, 0, 0});
   const RangeImage image(c, finiteIndices(c), {0, 0, 0}, ScanResolution{});
-  EXPECT_FLOAT_EQ(image.nearestAround({20, 0, 0}, 0), 5.f);
-  EXPECT_TRUE(std::isinf(image.nearestAround({0, 20, 0}, 1)));
+  EXPECT_FLOAT_EQ(image.nearestAround({20, 0, 0}, 0, 0.3f), 5.f);
+  EXPECT_TRUE(std::isinf(image.nearestAround({0, 20, 0}, 1, 0.3f)));
   // Measured from another origin, the same points sit at other ranges.
   const RangeImage shifted(c, finiteIndices(c), {-5, 0, 0}, ScanResolution{});
-  EXPECT_FLOAT_EQ(shifted.nearestAround({20, 0, 0}, 0), 10.f);
+  EXPECT_FLOAT_EQ(shifted.nearestAround({20, 0, 0}, 0, 0.3f), 10.f);
 }
 
 TEST(Stages, RangeImageFindsEveryPointWithinTheDistanceAsABruteForceSearchDoes) {

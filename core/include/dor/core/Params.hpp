@@ -53,9 +53,11 @@ struct VisibilityParams {  // a point without a counterpart is looked up in the 
   // each frame (its beams as rows), see ScanResolution.
   double image_azimuth_deg = 0;    // deg, [0, 5]
   double image_elevation_deg = 0;  // deg, [0, 5]
-  int image_window = 1;            // cells searched around a ray in each direction, [0, 10]
-  double margin = 0.3;             // m, a return this much farther means "seen through", [0, 10]
-  double margin_per_m = 0.003;     // m per m of range added to the margin, [0, 1]
+  // cells searched around a ray in each direction (in other rows, only returns whose rays pass
+  // within match_tolerance of the point), [0, 10]
+  int image_window = 1;
+  double margin = 0.3;          // m, a return this much farther means "seen through", [0, 10]
+  double margin_per_m = 0.003;  // m per m of range added to the margin, [0, 1]
 };
 
 struct TrackingParams {      // each cluster registered onto its partner in the other frame

@@ -22,9 +22,10 @@ class RangeImage {
   RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
              const ScanResolution& resolution);
 
-  // Nearest return among the cells within `window` cells of the direction to `p`; +inf when
-  // none of them holds a return.
-  float nearestAround(const Eigen::Vector3f& p, int window) const;
+  // Nearest return among the cells within `window` cells of the direction to `p`, of those in
+  // other rows than p's only the returns whose elevation passes within `maxOffset` (m) of p; +inf
+  // when none of them holds one.
+  float nearestAround(const Eigen::Vector3f& p, int window, float maxOffset) const;
   float rangeTo(const Eigen::Vector3f& p) const { return (p - origin_).norm(); }
   // The range the image would hold right at the direction to `p`: interpolated (its inverse) in
   // elevation between the nearest returns below and above it (within `window` columns, in the first rows
@@ -52,7 +53,6 @@ class RangeImage {
   int cols_ = 0, sphereRows_ = 0;         // over the whole sphere
   int firstRow_ = 0, rowCount_ = 0;       // the rows stored: those holding points
   std::vector<std::uint32_t> cellStart_;  // per stored cell, and one past the last
-  std::vector<float> nearest_;            // per stored cell, +inf when empty
   std::vector<float> x_, y_, z_;          // the points, by cell
 };
 
