@@ -61,7 +61,7 @@ const std::map<std::string, Entry>& table() {
         "Range image cell height, uniform rows (0: the sensor's beams, estimated from the data)"}},
       {"change.visibility.image_window",
        {"image window", 0, 5, 1, 0, false,
-        "Cells searched around a ray in each direction (other rows only where their rays pass within the "
+        "Cells searched around a ray in each direction (their returns where the rays pass within the "
         "match tolerance)"}},
       {"change.visibility.margin",
        {"visibility margin", 0, 2, 0.01, 2, false, "A return this much farther means 'seen through'"}},

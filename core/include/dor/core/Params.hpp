@@ -53,8 +53,8 @@ struct VisibilityParams {  // a point without a counterpart is looked up in the 
   // each frame (its beams as rows), see ScanResolution.
   double image_azimuth_deg = 0;    // deg, [0, 5]
   double image_elevation_deg = 0;  // deg, [0, 5]
-  // cells searched around a ray in each direction (in other rows, only returns whose rays pass
-  // within match_tolerance of the point), [0, 10]
+  // cells searched around a ray in each direction (of their returns, those whose rays pass
+  // within match_tolerance of the point in elevation), [0, 10]
   int image_window = 1;
   double margin = 0.3;          // m, a return this much farther means "seen through", [0, 10]
   double margin_per_m = 0.003;  // m per m of range added to the margin, [0, 1]

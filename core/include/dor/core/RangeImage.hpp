@@ -22,9 +22,9 @@ class RangeImage {
   RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::Vector3f& origin,
              const ScanResolution& resolution);
 
-  // Nearest return among the cells within `window` cells of the direction to `p`, of those in
-  // other rows than p's only the returns whose elevation passes within `maxOffset` (m) of p; +inf
-  // when none of them holds one.
+  // Nearest return among the cells within `window` cells of the direction to `p`, of their
+  // returns only those whose rays pass within `maxOffset` (m) of p in elevation; +inf when there
+  // is none.
   float nearestAround(const Eigen::Vector3f& p, int window, float maxOffset) const;
   float rangeTo(const Eigen::Vector3f& p) const { return (p - origin_).norm(); }
   // The range the image would hold right at the direction to `p`: interpolated (its inverse) in
