@@ -47,7 +47,7 @@ RangeImage::RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::
     if (c >= 0) ++cellStart_[static_cast<std::size_t>(c - offset) + 1];
   for (std::size_t c = 1; c < cellStart_.size(); ++c) cellStart_[c] += cellStart_[c - 1];
   const std::size_t n = cellStart_.back();
-  x_.resize(n), y_.resize(n), z_.resize(n);
+  x_.resize(n), y_.resize(n), z_.resize(n), range_.resize(n), elevation_.resize(n);
   std::vector<std::uint32_t> next(cellStart_.begin(), cellStart_.end() - 1);
   for (std::size_t k = 0; k < indices.size(); ++k) {
     if (cellOfPoint[k] < 0) continue;
@@ -55,6 +55,8 @@ RangeImage::RangeImage(const Cloud& cloud, const Indices& indices, const Eigen::
     const std::uint32_t slot = next[c]++;
     const Eigen::Vector3f p = cloud[static_cast<std::size_t>(indices[k])].getVector3fMap();
     x_[slot] = p.x(), y_[slot] = p.y(), z_[slot] = p.z();
+    range_[slot] = rangeTo(p);
+    elevation_[slot] = elevationOf(p);
   }
 }
 
@@ -72,9 +74,8 @@ bool RangeImage::cellOf(const Eigen::Vector3f& p, int& row, int& col) const {
 float RangeImage::nearestAround(const Eigen::Vector3f& p, int window, float maxOffset) const {
   int row, col;
   if (rowCount_ == 0 || !cellOf(p, row, col)) return INFINITY;
-  const Eigen::Vector3f d = p - origin_;
-  const float range = d.norm();
-  const float elevation = std::atan2(d.z(), std::hypot(d.x(), d.y()));
+  const float range = rangeTo(p);
+  const float elevation = elevationOf(p);
   const float reach = range > maxOffset ? static_cast<float>(std::asin(maxOffset / range) + kAngleSlack)
                                         : static_cast<float>(M_PI);
   float nearest = INFINITY;
@@ -83,11 +84,8 @@ float RangeImage::nearestAround(const Eigen::Vector3f& p, int window, float maxO
       const std::size_t c = cell(r, (col + dc + cols_) % cols_);
       // Only returns whose rays pass within maxOffset of p: a sparse scanner's next beam (2 deg
       // on, 0.8 m off at 23 m) saw another place.
-      for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
-        const Eigen::Vector3f q = Eigen::Vector3f(x_[i], y_[i], z_[i]) - origin_;
-        if (std::abs(std::atan2(q.z(), std::hypot(q.x(), q.y())) - elevation) <= reach)
-          nearest = std::min(nearest, q.norm());
-      }
+      for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i)
+        if (std::abs(elevation_[i] - elevation) <= reach) nearest = std::min(nearest, range_[i]);
     }
   return nearest;
 }
@@ -96,10 +94,6 @@ float RangeImage::rangeBetweenBeams(const Eigen::Vector3f& p, int window) const 
   int row, col;
   if (rowCount_ == 0 || !cellOf(p, row, col)) return INFINITY;
   const int lastRow = firstRow_ + rowCount_ - 1;
-  const auto elevationOf = [&](const Eigen::Vector3f& q) {
-    const Eigen::Vector3f d = q - origin_;
-    return std::atan2(d.z(), std::hypot(d.x(), d.y()));
-  };
   const float pElevation = elevationOf(p);
   // The nearest return of the first row holding one on the side `step` points to (p's own row
   // holds both sides, told apart by elevation): its range and elevation; false when none within
@@ -110,10 +104,9 @@ float RangeImage::rangeBetweenBeams(const Eigen::Vector3f& p, int window) const 
       for (int dc = -window; dc <= window; ++dc) {
         const std::size_t c = cell(r, (col + dc + cols_) % cols_);
         for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
-          const Eigen::Vector3f q(x_[i], y_[i], z_[i]);
-          const float qElevation = elevationOf(q);
+          const float qElevation = elevation_[i];
           if (k == 0 && (step < 0) != (qElevation <= pElevation)) continue;
-          const float qRange = rangeTo(q);
+          const float qRange = range_[i];
           if (qRange < range) range = qRange, elevation = qElevation;
         }
       }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <vector>
 
 #include "dor/core/Evaluation.hpp"
 #include "dor/core/Inputs.hpp"
@@ -84,6 +85,22 @@ std::pair<double, int> removedInScenario(const std::string& scenario, std::uint3
     ++points;
   }
   return {points ? static_cast<double>(removed) / points : 0.0, points};
+}
+
+struct ObjectInScenario {
+  const char* scenario;
+  std::uint32_t seed;
+  const char* object;
+};
+
+// Each object, of more than `minPoints` points in frame A, more than 90 % removed on a VLP-16 at
+// a gap of 0.1 s.
+void expectRemovedOnAVlp16AtATenthOfASecond(const std::vector<ObjectInScenario>& cases, int minPoints) {
+  for (const ObjectInScenario& c : cases) {
+    const auto [removed, points] = removedInScenario(c.scenario, c.seed, "vlp-16", 0.1, c.object);
+    ASSERT_GT(points, minPoints) << c.scenario;
+    EXPECT_GT(removed, 0.9) << c.scenario << " seed " << c.seed;
+  }
 }
 
 }  // namespace
@@ -208,14 +225,9 @@ TEST(GeneratedScenes, ATruckAlongsideIsRemovedAndTheParkedCarsItHidesAreKept) {
 // the cyclist itself. That strip, matched along the ray with no point within the match tolerance,
 // no longer counts as seen still.
 TEST(GeneratedScenes, ASparseSensorsCyclistIsRemovedAtATenthOfASecond) {
-  for (const auto& [scenario, seed, cyclist] :
-       {std::tuple<const char*, std::uint32_t, const char*>{"ego-standing", 2, "cyclist"},
-        {"ego-slow", 1, "cyclist"},
-        {"cyclists", 3, "cyclist-ahead"}}) {
-    const auto [removed, points] = removedInScenario(scenario, seed, "vlp-16", 0.1, cyclist);
-    ASSERT_GT(points, 40) << scenario;
-    EXPECT_GT(removed, 0.9) << scenario << " seed " << seed;  // 0 while the strip counted as still
-  }
+  // 0 removed while the strip counted as still.
+  expectRemovedOnAVlp16AtATenthOfASecond(
+      {{"ego-standing", 2, "cyclist"}, {"ego-slow", 1, "cyclist"}, {"cyclists", 3, "cyclist-ahead"}}, 40);
 }
 
 // On a VLP-16 a car 23 m ahead, driving away at 10 m/s, shows two lines 0.9 m apart (bumper and
@@ -224,14 +236,10 @@ TEST(GeneratedScenes, ASparseSensorsCyclistIsRemovedAtATenthOfASecond) {
 // 0.8 m below it. Only returns whose rays pass within the match tolerance count, and A's place
 // is seen through.
 TEST(GeneratedScenes, ASparseSensorsCarAheadIsSeenGoneFromItsPlace) {
-  for (const auto& [scenario, seed, car] :
-       {std::tuple<const char*, std::uint32_t, const char*>{"ego-slow", 3, "car-ahead"},
-        {"ego-standing", 2, "car-ahead"},
-        {"ego-turning", 3, "car-leaving"}}) {
-    const auto [removed, points] = removedInScenario(scenario, seed, "vlp-16", 0.1, car);
-    ASSERT_GT(points, 30) << scenario;
-    EXPECT_GT(removed, 0.9) << scenario << " seed " << seed;  // 0 with the next beam counted
-  }
+  // 0 removed with the next beam counted.
+  expectRemovedOnAVlp16AtATenthOfASecond(
+      {{"ego-slow", 3, "car-ahead"}, {"ego-standing", 2, "car-ahead"}, {"ego-turning", 3, "car-leaving"}},
+      30);
 }
 
 // Walkers two abreast 1.2 m apart move 0.36 m in 0.3 s, little more than the match tolerance:

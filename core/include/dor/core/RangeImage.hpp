@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -27,6 +28,10 @@ class RangeImage {
   // is none.
   float nearestAround(const Eigen::Vector3f& p, int window, float maxOffset) const;
   float rangeTo(const Eigen::Vector3f& p) const { return (p - origin_).norm(); }
+  float elevationOf(const Eigen::Vector3f& p) const {
+    const Eigen::Vector3f d = p - origin_;
+    return std::atan2(d.z(), std::hypot(d.x(), d.y()));
+  }
   // The range the image would hold right at the direction to `p`: interpolated (its inverse) in
   // elevation between the nearest returns below and above it (within `window` columns, in the first rows
   // holding one each way); the one side's where only one holds one, +inf where neither does.
@@ -54,6 +59,7 @@ class RangeImage {
   int firstRow_ = 0, rowCount_ = 0;       // the rows stored: those holding points
   std::vector<std::uint32_t> cellStart_;  // per stored cell, and one past the last
   std::vector<float> x_, y_, z_;          // the points, by cell
+  std::vector<float> range_, elevation_;  // of each point from the origin (rad), by cell
 };
 
 // What a frame saw, as one range image per sensor of that sensor's own points around its own
