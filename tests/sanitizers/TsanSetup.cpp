@@ -1,7 +1,7 @@
 // Linked into the ThreadSanitizer test programs: TSan's options, its suppressions and libtbb's
 // annotations (TbbTsanAnnotations.c), so that `ctest -L tsan` needs no environment. Each suppression is for
-// what TSan cannot see into: Debian's libtbb is not instrumented, so the order their own
-// synchronisation gives is invisible to it. Only reports whose top frame is in that library's code are left
+// what TSan cannot see into: Debian's libtbb and Qt Core are not instrumented, so the order their own
+// synchronisation gives is invisible to it. Only reports about those libraries' own accesses are left
 // out; a race between two accesses of DOR's own code is still reported.
 #include <cstdlib>
 
@@ -22,9 +22,11 @@ extern "C" const char* __tsan_default_suppressions() {
       "race:/oneapi/tbb/detail/_task.h\n"
       // TBB's parallel sort: std::sort on the parts it hands from thread to thread.
       "race:tbb::detail::d1::quick_sort_\n"
-      // A queued signal's arguments (the runner's stage names): Qt frees them on the receiving
-      // thread once their shared count, kept in Qt's code, drops to zero.
-      "race:QMetaType::destroy\n"
+      // Qt Core is not instrumented either, and its QMutex waits on a futex, unseen: what its own
+      // code copies and frees (a queued signal's arguments, the thread's list of posted events,
+      // appended to by the runner's worker and compacted by the GUI thread) is ordered by it. The
+      // accesses of Qt's calls into the C library are left out; DOR's own code is still checked.
+      "called_from_lib:libQt5Core.so\n"
       // PCL's io pulls in OpenNI2, whose library constructor unlocks a mutex it never locked.
       "mutex:libOpenNI2.so\n";
 }
