@@ -229,6 +229,26 @@ struct PartTrack {
   ClusterMotion back;     // the partner onto the part
 };
 
+// The points that a cluster's tracked translation carries: `members`, and the clusters of its
+// frame within a vehicle's extent whose own tracks agree with it within the match tolerance. An
+// object the clustering cut in two (a car's bumper, its lower body's top too grazing to be seen,
+// apart from its rear window) fills with one part places the other part left.
+Indices carriedWith(const ClusterSet& self, std::size_t k, const Indices& members,
+                    const Eigen::Vector3f& translation, const PipelineParams& params) {
+  Indices carried = members;
+  const ClusterTrack& own = self.tracks[k];
+  const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
+  const auto reach = static_cast<float>(params.change.tracking.max_extent);
+  for (std::size_t j = 0; j < self.tracks.size(); ++j) {
+    const ClusterTrack& t = self.tracks[j];
+    if (j == k || t.partner < 0 || (t.motion.translation - translation).head<2>().norm() > tolerance ||
+        (t.centroid - own.centroid).head<2>().norm() > reach)
+      continue;
+    carried.insert(carried.end(), self.clusters[j].begin(), self.clusters[j].end());
+  }
+  return carried;
+}
+
 // What the decision weighs for cluster k of `fs` (or for a part of it, with `part`).
 ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const ClusterSet& other, bool fromA,
                                std::size_t k, const std::vector<Evidence>& sweptEvidenceOf,
@@ -278,7 +298,8 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
   e.registered_shift = translation.head<2>().norm();
   const SweptPoints left = sweptPoints(*fs.judged, c.indices, membersEvidence(c.indices, sweptEvidenceOf),
-                                       translation, tolerance, *other.frame.judged, *other.frame.restIndex);
+                                       carriedWith(self, k, c.indices, translation, params), translation,
+                                       tolerance, *other.frame.judged, *other.frame.restIndex);
   e.swept_observed = left.observed;
   e.swept_vacated = left.vacated;
   // (Where a split part's partner arrived is not asked: the partner may hold more than the part.)
@@ -287,6 +308,8 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
     const Indices& partner = other.clusters[static_cast<std::size_t>(track.partner)];
     const SweptPoints arrived =
         sweptPoints(*other.frame.judged, partner, membersEvidence(partner, otherSweptEvidenceOf),
+                    carriedWith(other, static_cast<std::size_t>(track.partner), partner,
+                                partnerTrack.motion.translation, params),
                     partnerTrack.motion.translation, tolerance, *fs.judged, *fs.restIndex);
     e.arrival_observed = arrived.observed;
     e.arrival_vacated = arrived.vacated;

@@ -401,18 +401,18 @@ Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const s
 }
 
 SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
-                        const Eigen::Vector3f& translation, float tolerance, const Cloud& otherCloud,
-                        const PointIndex& otherPoints) {
+                        const Indices& carried, const Eigen::Vector3f& translation, float tolerance,
+                        const Cloud& otherCloud, const PointIndex& otherPoints) {
   SweptPoints swept;
   if (translation.norm() <= tolerance) return swept;
   Cloud moved;
-  moved.reserve(members.size());
-  for (int i : members) {
+  moved.reserve(carried.size());
+  for (int i : carried) {
     Point p = cloud[static_cast<std::size_t>(i)];
     p.getVector3fMap() += translation;
     moved.push_back(p);
   }
-  Indices all(members.size());
+  Indices all(carried.size());
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
   const PointIndex index(moved, all);
   for (std::size_t k = 0; k < members.size(); ++k) {

@@ -255,6 +255,17 @@ TEST(GeneratedScenes, AWalkersPlaceSeenFilledByTheWalkerItselfIsNoSignItStayed) 
   }
 }
 
+// A car 11 m ahead of the dual rig, 0.55 m farther on in B: its bumper and its rear window are two
+// clusters 0.6 m apart (the top of its body between them too grazing for the rig's lines), each
+// tracked with the car's motion. B's bumper fills the places low on A's rear window; counted as
+// seen still, they halved the window's swept places seen empty and kept it. They are filled by a
+// part that moves with it.
+TEST(GeneratedScenes, APlaceFilledByAnotherPartOfTheSameCarIsNoSignItStayed) {
+  const auto [removed, points] = removedInScenario("leading-slower", 1, "vlp-32c-dual", 0.1, "leader");
+  ASSERT_GT(points, 500);
+  EXPECT_GT(removed, 0.9);  // 0.38 while those places counted as seen still
+}
+
 // A car squeezing past parked cars within 0.1 to 0.3 m is one cluster with the parked car beside
 // it in each frame, a different one in each. B's cluster registers onto A's with the car's
 // motion: the points that motion carries onto A's cluster are the car, those that stay by

@@ -90,13 +90,47 @@ TEST(Tracking, APlaceLeftCountsAsSeenStillOnlyWhereStandingExplainsWhatIsSeenThe
   Cloud standing;
   const Indices standingFace = addFace(standing, 10.f, -1.f, 0.f);
   const SweptPoints still =
-      sweptPoints(a, face, matched, shift, tolerance, standing, PointIndex(standing, standingFace));
+      sweptPoints(a, face, matched, face, shift, tolerance, standing, PointIndex(standing, standingFace));
   EXPECT_EQ(still.observed, static_cast<int>(face.size()));
   EXPECT_EQ(still.vacated, 0);
 
   Cloud moved;
   const Indices movedFace = addFace(moved, 10.2f, -1.f, 0.f);
   const SweptPoints itself =
-      sweptPoints(a, face, matched, shift, tolerance, moved, PointIndex(moved, movedFace));
+      sweptPoints(a, face, matched, face, shift, tolerance, moved, PointIndex(moved, movedFace));
   EXPECT_EQ(itself.observed, 0);
+}
+
+// A car's rear cut in two by the clustering: its rear window 0.6 m behind its bumper, the top of
+// its body between them too grazing to be seen. 0.6 m on, the bumper fills places low on the rear
+// window of the other frame: the point seen there is nearer the moved bumper than the place is,
+// so where the bumper is carried with the window, those places say nothing; where the window
+// is carried alone, they count as seen still.
+TEST(Tracking, APlaceFilledByAPartMovingWithTheClusterIsNoSignItStayed) {
+  Cloud a, b;
+  const Indices window = addFace(a, 10.f, -0.95f, -0.55f);
+  const Indices bumper = addFace(a, 9.4f, -1.6f, -1.05f);
+  const Eigen::Vector3f shift(0.6f, 0.f, 0.f);
+  const Indices windowB = addFace(b, 10.6f, -0.95f, -0.55f);
+  const Indices bumperB = addFace(b, 10.f, -1.6f, -1.05f);
+  Indices restB = windowB;
+  restB.insert(restB.end(), bumperB.begin(), bumperB.end());
+  const PointIndex otherPoints(b, restB);
+  constexpr float tolerance = 0.3f;
+  // Matched where the other frame has a point within the tolerance, else seen through.
+  std::vector<Evidence> evidence;
+  for (int i : window)
+    evidence.push_back(
+        otherPoints.nearestWithin(a[static_cast<std::size_t>(i)].getVector3fMap(), tolerance).index >= 0
+            ? Evidence::Matched
+            : Evidence::Vacated);
+
+  const SweptPoints alone = sweptPoints(a, window, evidence, window, shift, tolerance, b, otherPoints);
+  EXPECT_EQ(alone.observed, static_cast<int>(window.size()));
+  EXPECT_LT(alone.vacated, alone.observed * 3 / 4);
+  Indices carried = window;
+  carried.insert(carried.end(), bumper.begin(), bumper.end());
+  const SweptPoints together = sweptPoints(a, window, evidence, carried, shift, tolerance, b, otherPoints);
+  EXPECT_GT(together.observed, 0);
+  EXPECT_EQ(together.vacated, together.observed);
 }

@@ -105,8 +105,9 @@ BackgroundMotion backgroundMotion(const std::vector<ClusterTrack>& a, const std:
 Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const std::vector<ClusterTrack>& b,
                                      double scale);
 
-// The points of a cluster that its tracked translation leaves behind (no point of the cluster,
-// moved by it, within `tolerance`), counted by their evidence from the other frame. When the
+// The points of a cluster that its tracked translation leaves behind (no point of `carried`, the
+// cluster and what moves with it, moved by it, within `tolerance`), counted by their evidence from
+// the other frame. When the
 // cluster really moved, the other frame saw through those places (vacated); when the
 // registration slid (a wall seen over different lengths), it still sees them (matched).
 struct SweptPoints {
@@ -115,10 +116,10 @@ struct SweptPoints {
 };
 // `evidence` holds one entry per member; only its matched and vacated entries count. A matched
 // place counts only where the nearest point of the other frame there (`otherPoints`, of
-// `otherCloud`) is nearer the place than the moved cluster: one nearer the moved cluster is the
-// object itself, seen a little short of where the registration put it, no sign that it stayed.
+// `otherCloud`) is nearer the place than the moved `carried` points: one nearer them is the object
+// itself, seen a little short of where the registration put it, no sign that it stayed.
 SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
-                        const Eigen::Vector3f& translation, float tolerance, const Cloud& otherCloud,
-                        const PointIndex& otherPoints);
+                        const Indices& carried, const Eigen::Vector3f& translation, float tolerance,
+                        const Cloud& otherCloud, const PointIndex& otherPoints);
 
 }  // namespace dor
