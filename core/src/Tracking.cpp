@@ -267,7 +267,8 @@ void chooseAmongChoosers(const ClusteredFrame& self, const ClusteredFrame& other
           registerCluster(self.cloud, self.clusters[j], other.cloud,
                           other.clusters[static_cast<std::size_t>(k)], inlierDistance, t);
       // Only a registered shift: no shift aligning better says they overlap, not that they are one.
-      if (!motion.translation.isZero() && motion.inlier_share > track.motion.inlier_share)
+      const double beat = track.motion.inlier_share + (track.motion.translation.isZero() ? t.min_gain : 0.0);
+      if (!motion.translation.isZero() && motion.inlier_share > beat)
         track.partner = k, track.motion = motion;
     }
   });

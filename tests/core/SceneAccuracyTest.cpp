@@ -266,6 +266,18 @@ TEST(GeneratedScenes, APlaceFilledByAnotherPartOfTheSameCarIsNoSignItStayed) {
   EXPECT_GT(removed, 0.9);  // 0.38 while those places counted as seen still
 }
 
+// A car passing a parked one, 3.8 m on in 0.5 s, chose the parked car of A for its partner; the
+// parked car, tracked in place onto what B shows of it past the passing car, registered onto the
+// passing car with a shift aligning 75 % of it and took that partner. A shift onto another
+// cluster must beat staying put by tracking.min_gain as a shift onto the same one must.
+TEST(GeneratedScenes, AParkedCarIsNotPairedWithTheCarPassingItForASlightlyBetterFit) {
+  for (const char* sensor : {"vlp-32c", "vlp-32c-dual"}) {
+    const auto [removed, points] = removedInScenario("passing", 2, sensor, 0.5, "parked-car-13");
+    ASSERT_GT(points, 500) << sensor;
+    EXPECT_LT(removed, 0.05) << sensor;  // 1 while it took the passing car for its partner
+  }
+}
+
 // A car squeezing past parked cars within 0.1 to 0.3 m is one cluster with the parked car beside
 // it in each frame, a different one in each. B's cluster registers onto A's with the car's
 // motion: the points that motion carries onto A's cluster are the car, those that stay by

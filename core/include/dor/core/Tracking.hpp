@@ -71,7 +71,9 @@ std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const Cluste
                                         double maxShift, const ChangeParams& params);
 
 // First, a cluster chosen by clusters of the other frame registers onto each of them too and
-// keeps the partner onto which it registers a shift that aligns more of it; with
+// keeps the partner onto which it registers a shift that aligns more of it (tracking.min_gain
+// more than it aligns in place, when it stays in place: the null hypothesis, as in
+// registerCluster; a parked car must not follow the car passing it for a slightly better fit); with
 // `mutualPairsHold`, only a cluster whose own partner did not choose it back. Whole clusters are
 // paired by the nearest centroid, which pairs a truck of one frame with the parked car it hides
 // in the other when the car's own pick is that truck too; the parts of clusters (faces a few
