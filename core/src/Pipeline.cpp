@@ -236,8 +236,9 @@ struct PartTrack {
 Indices carriedWith(const ClusterSet& self, std::size_t k, const Indices& members,
                     const Eigen::Vector3f& translation, const PipelineParams& params) {
   Indices carried = members;
-  const ClusterTrack& own = self.tracks[k];
   const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
+  if (translation.norm() <= tolerance) return carried;  // no place left to ask about
+  const ClusterTrack& own = self.tracks[k];
   const auto reach = static_cast<float>(params.change.tracking.max_extent);
   for (std::size_t j = 0; j < self.tracks.size(); ++j) {
     const ClusterTrack& t = self.tracks[j];

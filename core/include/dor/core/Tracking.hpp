@@ -108,10 +108,10 @@ Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const s
                                      double scale);
 
 // The points of a cluster that its tracked translation leaves behind (no point of `carried`, the
-// cluster and what moves with it, moved by it, within `tolerance`), counted by their evidence from
-// the other frame. When the
-// cluster really moved, the other frame saw through those places (vacated); when the
-// registration slid (a wall seen over different lengths), it still sees them (matched).
+// cluster and what moves with it, moved by it, within `tolerance`), counted by their evidence
+// from the other frame. When the cluster really moved, the other frame saw through those places
+// (vacated); when the registration slid (a wall seen over different lengths), it still sees them
+// (matched).
 struct SweptPoints {
   int observed = 0;  // matched or vacated
   int vacated = 0;
