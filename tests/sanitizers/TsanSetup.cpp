@@ -20,6 +20,11 @@ extern "C" const char* __tsan_default_suppressions() {
       // A wait's completion count (wait_context), counted down by the thread that ran the last task
       // while it lives on the waiting thread's stack, which is reused after the wait returns.
       "race:/oneapi/tbb/detail/_task.h\n"
+      // A parallel_for's ranges, copied (memcpy, so the innermost frame is TSan's own) out of
+      // the partitioner's range_vector of a task that one thread ran and TBB's pool then handed,
+      // freed, to another for a new task. range_vector's code runs no code of DOR's: a report
+      // with it in a stack is about TBB's memory.
+      "race:range_vector\n"
       // TBB's parallel sort: std::sort on the parts it hands from thread to thread.
       "race:tbb::detail::d1::quick_sort_\n"
       // Qt Core is not instrumented either, and its QMutex waits on a futex, unseen: what its own
