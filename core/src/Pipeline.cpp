@@ -665,6 +665,46 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         for (int i : fs.clusters[c])
           clusterOf[static_cast<std::size_t>(f)][static_cast<std::size_t>(i)] = static_cast<int>(c);
     }
+    // Cluster k judged in two parts: `carried` registered onto its partner from `start` and back,
+    // `stays` in place onto the other frame's cluster `staysBy` (-1: by no cluster's points). The
+    // split stands when the carried part is seen moving and the rest is not (both moved: one
+    // object, its parts seen differently); both reasons then start with `why`, both rules with
+    // `rule`.
+    auto judgeSplit = [&](int f, const ClusterSet& self, const ClusterSet& other, std::size_t k,
+                          Indices carried, Indices stays, const Eigen::Vector3f& start, int staysBy,
+                          const std::string& why, const std::string& rule) -> std::vector<Judged> {
+      std::sort(carried.begin(), carried.end());
+      std::sort(stays.begin(), stays.end());
+      const ClusterTrack& track = self.tracks[k];
+      const Cloud& cloud = *self.frame.judged;
+      const Cloud& otherCloud = *other.frame.judged;
+      const Indices& partnerMembers = other.clusters[static_cast<std::size_t>(track.partner)];
+      const ClusteredFrame selfFrame{cloud, self.clusters, self.frame.judgedSensors, self.frame.resolution};
+      const ClusteredFrame otherFrame{otherCloud, other.clusters, other.frame.judgedSensors,
+                                      other.frame.resolution};
+      const TrackingParams& t = params.change.tracking;
+      PartTrack moving;
+      moving.partner = track.partner;
+      moving.forward = registerClusterFrom(selfFrame, carried, otherCloud, partnerMembers, start, t);
+      moving.back =
+          registerClusterFrom(otherFrame, partnerMembers, cloud, carried, -moving.forward.translation, t);
+      Judged mover = judge(f, self, other, k, &carried, &moving);
+      if (!seenMoving(mover.cluster)) return {};
+      PartTrack inPlace;
+      inPlace.partner = staysBy;
+      if (staysBy >= 0) {
+        const Indices& by = other.clusters[static_cast<std::size_t>(staysBy)];
+        inPlace.forward = registerClusterFrom(selfFrame, stays, otherCloud, by, Eigen::Vector3f::Zero(), t);
+        inPlace.back = registerClusterFrom(otherFrame, by, cloud, stays, -inPlace.forward.translation, t);
+      }
+      Judged rest = judge(f, self, other, k, &stays, &inPlace);
+      if (rest.cluster.dynamic) return {};
+      for (Judged* j : {&mover, &rest}) {
+        j->cluster.rule = rule + ", " + j->cluster.rule;
+        j->cluster.reason = why + j->cluster.reason;
+      }
+      return {std::move(mover), std::move(rest)};
+    };
     // A kept cluster whose registration carries part of it onto its partner while the rest stays
     // by points of the other frame outside that partner: a mover touching a parked car or a wall
     // in this frame, beside which its partner holds something else (a mover sliding along itself
@@ -698,7 +738,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       const PointIndex besides(otherCloud, around);
       // Each point with the hypothesis that puts it nearer a point of the other frame.
       Indices carried, stays, neither;
-      std::map<int, int> staysBy;  // points of `stays` by the other frame's cluster they stay by
+      std::map<int, int> byCluster;  // points of `stays` by the other frame's cluster they stay by
       for (int i : members) {
         const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
         const PointIndex::Neighbour moved = partner.nearestWithin(p + track.motion.translation, tolerance);
@@ -707,7 +747,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           carried.push_back(i);
         } else if (still.index >= 0) {
           stays.push_back(i);
-          ++staysBy[otherClusterOf[static_cast<std::size_t>(still.index)]];
+          ++byCluster[otherClusterOf[static_cast<std::size_t>(still.index)]];
         } else {
           neither.push_back(i);
         }
@@ -725,42 +765,65 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           (toCarried <= toStays ? carried : stays).push_back(i);
         }
       }
-      std::sort(carried.begin(), carried.end());
-      std::sort(stays.begin(), stays.end());
-      const ClusteredFrame selfFrame{cloud, self.clusters, self.frame.judgedSensors, self.frame.resolution};
-      const ClusteredFrame otherFrame{otherCloud, other.clusters, other.frame.judgedSensors,
-                                      other.frame.resolution};
-      const TrackingParams& t = params.change.tracking;
-      PartTrack moving;
-      moving.partner = track.partner;
-      moving.forward =
-          registerClusterFrom(selfFrame, carried, otherCloud, partnerMembers, track.motion.translation, t);
-      moving.back =
-          registerClusterFrom(otherFrame, partnerMembers, cloud, carried, -moving.forward.translation, t);
-      Judged mover = judge(f, self, other, k, &carried, &moving);
-      if (!seenMoving(mover.cluster)) return {};
-      PartTrack inPlace;  // onto the cluster it stays by (-1: by no cluster's points)
-      inPlace.partner = std::max_element(staysBy.begin(), staysBy.end(), [](const auto& x, const auto& y) {
-                          return x.second < y.second;
-                        })->first;
-      if (inPlace.partner >= 0) {
-        const Indices& by = other.clusters[static_cast<std::size_t>(inPlace.partner)];
-        inPlace.forward = registerClusterFrom(selfFrame, stays, otherCloud, by, Eigen::Vector3f::Zero(), t);
-        inPlace.back = registerClusterFrom(otherFrame, by, cloud, stays, -inPlace.forward.translation, t);
-      }
-      Judged rest = judge(f, self, other, k, &stays, &inPlace);
-      if (rest.cluster.dynamic) return {};  // both moved: one object, its parts seen differently
+      const int staysBy =
+          std::max_element(byCluster.begin(), byCluster.end(), [](const auto& x, const auto& y) {
+            return x.second < y.second;
+          })->first;
       char why[240];
       std::snprintf(
           why, sizeof why,
           "split from a cluster of %zu points: %zu its registration carries onto its partner, %zu stay "
           "by other points of the other frame; ",
           members.size(), carried.size(), stays.size());
-      mover.cluster.rule = "split by motion, " + mover.cluster.rule;
-      rest.cluster.rule = "split by motion, " + rest.cluster.rule;
-      mover.cluster.reason = why + mover.cluster.reason;
-      rest.cluster.reason = why + rest.cluster.reason;
-      return {std::move(mover), std::move(rest)};
+      return judgeSplit(f, self, other, k, std::move(carried), std::move(stays), track.motion.translation,
+                        staysBy, why, "split by motion");
+    };
+    // A kept cluster that its registration holds in place, while the other frame saw through part
+    // of it: a mover touching something larger (a cyclist riding 0.16 m from a parked truck), the
+    // whole registered as the larger one. Cut at 1.5 sample spacings of its sensor at its range
+    // (the pieces of one surface stay whole, as joinAcrossScanLines joins lines), the pieces
+    // holding tracking.min_points of those vacated places, together smaller than half the
+    // cluster, are registered on their own onto its partner from no shift, the rest in place; where
+    // the pieces are then seen moving and the rest is not, the cluster is split in two. A sensor
+    // whose spacing there is not below cluster.split_tolerance is left to the parts cut at it.
+    auto splitByVacated = [&](int f, const ClusterSet& self, const ClusterSet& other, std::size_t k,
+                              const Judged& all) -> std::vector<Judged> {
+      const ClusterTrack& track = self.tracks[k];
+      if (!params.change.visibility.enabled || all.cluster.dynamic || track.partner < 0 ||
+          track.motion.translation.head<2>().norm() > tolerance)
+        return {};
+      const auto minPoints = static_cast<std::size_t>(params.change.tracking.min_points);
+      const Indices& members = self.clusters[k];
+      const auto& evidenceOf = evidence[static_cast<std::size_t>(f)];
+      std::size_t vacatedCount = 0;
+      for (int i : members) vacatedCount += evidenceOf[static_cast<std::size_t>(i)] == Evidence::Vacated;
+      if (vacatedCount < minPoints || members.size() < 2 * minPoints) return {};
+      const Cloud& cloud = *self.frame.judged;
+      const auto sensor = static_cast<std::size_t>(self.frame.judgedSensors.dominant(members));
+      const Eigen::Vector3f d = all.cluster.centroid - self.frame.judgedSensors.origins[sensor];
+      const ScanResolution& r = self.frame.resolution[sensor];
+      ClusterParams fine = params.cluster;
+      fine.tolerance = 1.5 * std::max(r.lineSpacingAt(d), d.norm() * r.azimuth_rad);
+      if (fine.tolerance >= params.cluster.split_tolerance) return {};
+      fine.min_size = 1;
+      fine.max_size = static_cast<int>(members.size());
+      Indices carried, stays;
+      for (Indices& piece : extractClustersFast(cloud, members, fine)) {
+        std::size_t v = 0;
+        for (int i : piece) v += evidenceOf[static_cast<std::size_t>(i)] == Evidence::Vacated;
+        Indices& into = v >= minPoints ? carried : stays;
+        into.insert(into.end(), piece.begin(), piece.end());
+      }
+      if (carried.size() < minPoints || stays.size() < minPoints || carried.size() >= members.size() / 2)
+        return {};
+      char why[240];
+      std::snprintf(
+          why, sizeof why,
+          "split from a cluster of %zu points held in place: %zu of its points %.2f m apart the other "
+          "frame saw through in part, %zu the rest; ",
+          members.size(), carried.size(), fine.tolerance, stays.size());
+      return judgeSplit(f, self, other, k, std::move(carried), std::move(stays), Eigen::Vector3f::Zero(),
+                        track.partner, why, "split by vacated places");
     };
     std::array<std::vector<Judged>, 2> judged;
     for (int f = 0; f < 2; ++f) {
@@ -800,6 +863,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         });
         if (!cut) {
           std::vector<Judged> byMotion = splitByMotion(f, whole, otherWhole, k, all);
+          if (byMotion.empty()) byMotion = splitByVacated(f, whole, otherWhole, k, all);
           if (byMotion.empty()) {
             judged[static_cast<std::size_t>(f)].push_back(std::move(all));
           } else {

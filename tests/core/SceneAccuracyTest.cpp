@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <map>
+#include <set>
 #include <vector>
 
 #include "dor/core/Evaluation.hpp"
@@ -275,6 +276,46 @@ TEST(GeneratedScenes, AParkedCarIsNotPairedWithTheCarPassingItForASlightlyBetter
     const auto [removed, points] = removedInScenario("passing", 2, sensor, 0.5, "parked-car-13");
     ASSERT_GT(points, 500) << sensor;
     EXPECT_LT(removed, 0.05) << sensor;  // 1 while it took the passing car for its partner
+  }
+}
+
+// A cyclist riding 0.16 m from a parked truck is one cluster with it in both frames (6,500
+// points, 297 the cyclist's): the whole registers in place, and its parts cut at 0.2 m do not
+// separate the two. Cut at the sample spacing, the pieces holding places the other frame saw
+// through are the cyclist's; registered on their own, they are seen moving and are removed,
+// saying why, while the truck is kept.
+TEST(GeneratedScenes, AMoverTouchingALargerStillObjectIsCutOutWhereTheOtherFrameSawThroughIt) {
+  const auto seq = sim::generateScenario("ego-fast", 2, sim::sensorProfile("hdl-64e"), {0.0, 0.1});
+  FramePair pair;
+  pair.a = seq.frames[0].frame;
+  pair.b = seq.frames[1].frame;
+  pair.b_to_a = seq.transformBToA(0, 1);
+  const auto result = runPipeline(pair, PipelineParams{});
+  const std::uint32_t cyclist = objectNamed(seq, "cyclist").instance;
+  const std::uint32_t truck = objectNamed(seq, "parked-truck-1").instance;
+  int cyclistRemoved = 0, cyclistPoints = 0, truckRemoved = 0, truckPoints = 0;
+  std::set<int> cutOut;
+  for (std::size_t i = 0; i < seq.frames[0].labels.size(); ++i) {
+    const std::uint32_t instance = seq.frames[0].labels[i] >> 16;
+    const bool removed = result.a.labels[i] == static_cast<std::uint8_t>(PointLabel::Dynamic);
+    if (instance == cyclist) {
+      cyclistRemoved += removed;
+      ++cyclistPoints;
+      if (removed) cutOut.insert(result.a.cluster[i]);
+    } else if (instance == truck) {
+      truckRemoved += removed;
+      ++truckPoints;
+    }
+  }
+  ASSERT_GT(cyclistPoints, 250);
+  ASSERT_GT(truckPoints, 5000);
+  EXPECT_GT(static_cast<double>(cyclistRemoved) / cyclistPoints, 0.4);  // 0 judged with the truck
+  EXPECT_EQ(truckRemoved, 0);
+  ASSERT_FALSE(cutOut.empty());
+  for (int id : cutOut) {
+    const auto& c = result.clusters[static_cast<std::size_t>(id)];
+    EXPECT_NE(c.reason.find("held in place"), std::string::npos) << c.reason;
+    EXPECT_NE(c.rule.find("split by vacated places"), std::string::npos) << c.rule;
   }
 }
 
