@@ -26,6 +26,15 @@ namespace {
 
 const std::string kSequence = std::string(DOR_SHARED_DATA) + "/kitti-odometry/sequences/00";
 
+// A generated sequence's first two frames as a pair, B brought into A's frame by its poses.
+FramePair firstPairOf(const sim::GeneratedSequence& seq) {
+  FramePair pair;
+  pair.a = seq.frames[0].frame;
+  pair.b = seq.frames[1].frame;
+  pair.b_to_a = seq.transformBToA(0, 1);
+  return pair;
+}
+
 struct Scored {
   sim::GeneratedSequence sequence;
   FramePair pair;
@@ -42,9 +51,7 @@ Scored runScene(sim::SceneConfig::Motion motion, double gap, const PipelineParam
   config.gap = gap;
   Scored s;
   s.sequence = sim::generateSequence(config);
-  s.pair.a = s.sequence.frames[0].frame;
-  s.pair.b = s.sequence.frames[1].frame;
-  s.pair.b_to_a = s.sequence.transformBToA(0, 1);
+  s.pair = firstPairOf(s.sequence);
   s.result = runPipeline(s.pair, params);
   s.eval = evaluate(s.result.a.labels, s.sequence.frames[0].labels, s.pair.a.cloud.get());
   return s;
@@ -73,10 +80,7 @@ const sim::ObjectInfo& objectNamed(const sim::GeneratedSequence& seq, const std:
 std::pair<double, int> removedInScenario(const std::string& scenario, std::uint32_t seed,
                                          const std::string& sensor, double gap, const std::string& object) {
   const auto seq = sim::generateScenario(scenario, seed, sim::sensorProfile(sensor), {0.0, gap});
-  FramePair pair;
-  pair.a = seq.frames[0].frame;
-  pair.b = seq.frames[1].frame;
-  pair.b_to_a = seq.transformBToA(0, 1);
+  const FramePair pair = firstPairOf(seq);
   const auto result = runPipeline(pair, PipelineParams{});
   const std::uint32_t instance = objectNamed(seq, object).instance;
   int removed = 0, points = 0;
@@ -163,10 +167,7 @@ TEST(GeneratedScenes, VisibilityAndTrackingBeatThePaperFaithfulSetting) {
 TEST(GeneratedScenes, MoversTouchingParkedCarsOrAHedgeAreCutOutOfTheirCluster) {
   for (const char* scenario : {"parked-beside-movers", "mover-beside-hedge"}) {
     const auto seq = sim::generateScenario(scenario, 1, sim::sensorProfile("hdl-64e"), {0.0, 0.1});
-    FramePair pair;
-    pair.a = seq.frames[0].frame;
-    pair.b = seq.frames[1].frame;
-    pair.b_to_a = seq.transformBToA(0, 1);
+    const FramePair pair = firstPairOf(seq);
     PipelineParams whole;
     whole.cluster.split_tolerance = 0;
     const auto unsplit = runPipeline(pair, whole);
@@ -194,10 +195,7 @@ TEST(GeneratedScenes, ATruckAlongsideIsRemovedAndTheParkedCarsItHidesAreKept) {
   for (const auto& [sensor, gap] : {std::pair{"vlp-32c", 0.1}, std::pair{"hdl-64e", 0.5}}) {
     SCOPED_TRACE(std::string(sensor) + ", " + std::to_string(gap) + " s");
     const auto seq = sim::generateScenario("truck-hiding-parked", 2, sim::sensorProfile(sensor), {0.0, gap});
-    FramePair pair;
-    pair.a = seq.frames[0].frame;
-    pair.b = seq.frames[1].frame;
-    pair.b_to_a = seq.transformBToA(0, 1);
+    const FramePair pair = firstPairOf(seq);
     const auto result = runPipeline(pair, PipelineParams{});
     std::map<std::string, std::pair<int, int>> removed;  // name -> (removed, points)
     for (std::size_t i = 0; i < seq.frames[0].labels.size(); ++i)
@@ -286,10 +284,7 @@ TEST(GeneratedScenes, AParkedCarIsNotPairedWithTheCarPassingItForASlightlyBetter
 // saying why, while the truck is kept.
 TEST(GeneratedScenes, AMoverTouchingALargerStillObjectIsCutOutWhereTheOtherFrameSawThroughIt) {
   const auto seq = sim::generateScenario("ego-fast", 2, sim::sensorProfile("hdl-64e"), {0.0, 0.1});
-  FramePair pair;
-  pair.a = seq.frames[0].frame;
-  pair.b = seq.frames[1].frame;
-  pair.b_to_a = seq.transformBToA(0, 1);
+  const FramePair pair = firstPairOf(seq);
   const auto result = runPipeline(pair, PipelineParams{});
   const std::uint32_t cyclist = objectNamed(seq, "cyclist").instance;
   const std::uint32_t truck = objectNamed(seq, "parked-truck-1").instance;
@@ -327,10 +322,7 @@ TEST(GeneratedScenes, AMoverTouchingALargerStillObjectIsCutOutWhereTheOtherFrame
 TEST(GeneratedScenes, AMoverTouchingAParkedCarIsSplitFromItByItsMotion) {
   const auto seq =
       sim::generateScenario("parked-beside-movers", 102, sim::sensorProfile("hdl-64e"), {0.0, 0.5});
-  FramePair pair;
-  pair.a = seq.frames[0].frame;
-  pair.b = seq.frames[1].frame;
-  pair.b_to_a = seq.transformBToA(0, 1);
+  const FramePair pair = firstPairOf(seq);
   const auto result = runPipeline(pair, PipelineParams{});
   const std::uint32_t car = objectNamed(seq, "car-squeezing").instance;
   int removed = 0, points = 0;
@@ -536,10 +528,7 @@ TEST(KittiAccuracy, Pair01ByRegistrationAndPair02) {
 TEST(GeneratedScenes, ARigIsJudgedFromEachPointsOwnSensor) {
   const auto seq =
       sim::generateScenario("mover-beside-wall", 3, sim::sensorProfile("vlp-32c-dual"), {0.0, 0.1});
-  FramePair pair;
-  pair.a = seq.frames[0].frame;
-  pair.b = seq.frames[1].frame;
-  pair.b_to_a = seq.transformBToA(0, 1);
+  const FramePair pair = firstPairOf(seq);
   ASSERT_EQ(pair.a.sensor_origins.size(), 2u);
   ASSERT_EQ(pair.a.point_sensor.size(), pair.a.size());
   FramePair oneOrigin = pair;
