@@ -785,7 +785,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     // holding tracking.min_points of those vacated places, together smaller than half the
     // cluster, are registered on their own onto its partner from no shift, the rest in place; where
     // the pieces are then seen moving and the rest is not, the cluster is split in two. A sensor
-    // whose spacing there is not below cluster.split_tolerance is left to the parts cut at it.
+    // whose spacing there is not below cluster.tolerance cuts nothing the clustering did not.
     auto splitByVacated = [&](int f, const ClusterSet& self, const ClusterSet& other, std::size_t k,
                               const Judged& all) -> std::vector<Judged> {
       const ClusterTrack& track = self.tracks[k];
@@ -804,7 +804,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       const ScanResolution& r = self.frame.resolution[sensor];
       ClusterParams fine = params.cluster;
       fine.tolerance = 1.5 * std::max(r.lineSpacingAt(d), d.norm() * r.azimuth_rad);
-      if (fine.tolerance >= params.cluster.split_tolerance) return {};
+      if (params.cluster.split_tolerance <= 0 || fine.tolerance >= params.cluster.tolerance) return {};
       fine.min_size = 1;
       fine.max_size = static_cast<int>(members.size());
       Indices carried, stays;

@@ -282,30 +282,35 @@ TEST(GeneratedScenes, AParkedCarIsNotPairedWithTheCarPassingItForASlightlyBetter
 // separate the two. Cut at the sample spacing, the pieces holding places the other frame saw
 // through are the cyclist's; registered on their own, they are seen moving and are removed,
 // saying why, while the truck is kept.
-TEST(GeneratedScenes, AMoverTouchingALargerStillObjectIsCutOutWhereTheOtherFrameSawThroughIt) {
-  const auto seq = sim::generateScenario("ego-fast", 2, sim::sensorProfile("hdl-64e"), {0.0, 0.1});
+// A mover one cluster with a larger still object in both frames, the whole registered in place:
+// at least `minShare` of the mover's points in A are removed, cut out by the split by vacated
+// places, and of the still object's no more than a tenth of that (points along the seam).
+void expectCutOutWhereTheOtherFrameSawThroughIt(const std::string& sensor, const std::string& scenario,
+                                                std::uint32_t seed, double gap, const std::string& mover,
+                                                const std::string& still, double minShare) {
+  const auto seq = sim::generateScenario(scenario, seed, sim::sensorProfile(sensor), {0.0, gap});
   const FramePair pair = firstPairOf(seq);
   const auto result = runPipeline(pair, PipelineParams{});
-  const std::uint32_t cyclist = objectNamed(seq, "cyclist").instance;
-  const std::uint32_t truck = objectNamed(seq, "parked-truck-1").instance;
-  int cyclistRemoved = 0, cyclistPoints = 0, truckRemoved = 0, truckPoints = 0;
+  const std::uint32_t moverInstance = objectNamed(seq, mover).instance;
+  const std::uint32_t stillInstance = objectNamed(seq, still).instance;
+  int moverRemoved = 0, moverPoints = 0, stillRemoved = 0, stillPoints = 0;
   std::set<int> cutOut;
   for (std::size_t i = 0; i < seq.frames[0].labels.size(); ++i) {
     const std::uint32_t instance = seq.frames[0].labels[i] >> 16;
     const bool removed = result.a.labels[i] == static_cast<std::uint8_t>(PointLabel::Dynamic);
-    if (instance == cyclist) {
-      cyclistRemoved += removed;
-      ++cyclistPoints;
+    if (instance == moverInstance) {
+      moverRemoved += removed;
+      ++moverPoints;
       if (removed) cutOut.insert(result.a.cluster[i]);
-    } else if (instance == truck) {
-      truckRemoved += removed;
-      ++truckPoints;
+    } else if (instance == stillInstance) {
+      stillRemoved += removed;
+      ++stillPoints;
     }
   }
-  ASSERT_GT(cyclistPoints, 250);
-  ASSERT_GT(truckPoints, 5000);
-  EXPECT_GT(static_cast<double>(cyclistRemoved) / cyclistPoints, 0.4);  // 0 judged with the truck
-  EXPECT_EQ(truckRemoved, 0);
+  ASSERT_GT(moverPoints, 200);
+  ASSERT_GT(stillPoints, 4 * moverPoints);
+  EXPECT_GT(static_cast<double>(moverRemoved) / moverPoints, minShare);
+  EXPECT_LT(stillRemoved, moverRemoved / 10) << "at the seam";
   ASSERT_FALSE(cutOut.empty());
   for (int id : cutOut) {
     const auto& c = result.clusters[static_cast<std::size_t>(id)];
@@ -314,11 +319,18 @@ TEST(GeneratedScenes, AMoverTouchingALargerStillObjectIsCutOutWhereTheOtherFrame
   }
 }
 
-// A car squeezing past parked cars within 0.1 to 0.3 m is one cluster with the parked car beside
-// it in each frame, a different one in each. B's cluster registers onto A's with the car's
-// motion: the points that motion carries onto A's cluster are the car, those that stay by
-// other points of A are the parked car. Split there, the car is removed (then cut out of A's
-// cluster where it was) and the parked car kept, each saying why.
+TEST(GeneratedScenes, AMoverTouchingALargerStillObjectIsCutOutWhereTheOtherFrameSawThroughIt) {
+  // A cyclist riding 0.16 m from a parked truck: none of it removed when judged with the truck.
+  expectCutOutWhereTheOtherFrameSawThroughIt("hdl-64e", "ego-fast", 2, 0.1, "cyclist", "parked-truck-1", 0.4);
+}
+
+TEST(GeneratedScenes, AMoverIsCutOutWhereTheSensorsSpacingIsAboveTheSplitTolerance) {
+  // A cyclist beside a parked car 10 m from the dual rig, whose 1.5 line spacings there are 0.21 m:
+  // none of it removed in A when cut only below the split tolerance, 83 % now.
+  expectCutOutWhereTheOtherFrameSawThroughIt("vlp-32c-dual", "cyclists", 1, 0.5, "cyclist-ahead",
+                                             "parked-car-14", 0.6);
+}
+
 TEST(GeneratedScenes, AMoverTouchingAParkedCarIsSplitFromItByItsMotion) {
   const auto seq =
       sim::generateScenario("parked-beside-movers", 102, sim::sensorProfile("hdl-64e"), {0.0, 0.5});
