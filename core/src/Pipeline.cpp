@@ -706,10 +706,11 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       return {std::move(mover), std::move(rest)};
     };
     // A kept cluster whose registration carries part of it onto its partner while the rest stays
-    // by points of the other frame outside that partner: a mover touching a parked car or a wall
-    // in this frame, beside which its partner holds something else (a mover sliding along itself
-    // stays near its partner's points, not near others'). Each part is registered on its own, the
-    // carried one onto the partner and back, the rest in place onto the cluster holding the points
+    // by points of the other frame where it is: a mover touching a parked car or a wall in this
+    // frame, beside which its partner holds something else, or holds the same parked car (merged
+    // with the mover in both frames). A point as near the partner carried as a point of the other
+    // frame unmoved (a mover sliding along itself) goes with the carried part. Each part is registered on its
+    // own, the carried one onto the partner and back, the rest in place onto the cluster holding the points
     // it stays by; where the carried part is then seen moving and the rest is not, the cluster is
     // split in two.
     const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
@@ -724,16 +725,14 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       const Indices& members = self.clusters[k];
       const Indices& partnerMembers = other.clusters[static_cast<std::size_t>(track.partner)];
       const PointIndex partner(otherCloud, partnerMembers);
-      // The other frame's non-ground points around the cluster, outside its partner.
+      // The other frame's non-ground points around the cluster.
       const Eigen::Vector3f low = all.cluster.min.array() - tolerance,
                             high = all.cluster.max.array() + tolerance;
       const std::vector<int>& otherClusterOf = clusterOf[static_cast<std::size_t>(1 - f)];
       Indices around;
       for (int i : other.frame.ground.rest) {
         const Eigen::Vector3f q = otherCloud[static_cast<std::size_t>(i)].getVector3fMap();
-        if (otherClusterOf[static_cast<std::size_t>(i)] != track.partner &&
-            (q.array() >= low.array()).all() && (q.array() <= high.array()).all())
-          around.push_back(i);
+        if ((q.array() >= low.array()).all() && (q.array() <= high.array()).all()) around.push_back(i);
       }
       const PointIndex besides(otherCloud, around);
       // Each point with the hypothesis that puts it nearer a point of the other frame.
@@ -773,7 +772,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       std::snprintf(
           why, sizeof why,
           "split from a cluster of %zu points: %zu its registration carries onto its partner, %zu stay "
-          "by other points of the other frame; ",
+          "by points of the other frame where they are; ",
           members.size(), carried.size(), stays.size());
       return judgeSplit(f, self, other, k, std::move(carried), std::move(stays), track.motion.translation,
                         staysBy, why, "split by motion");

@@ -331,20 +331,24 @@ TEST(GeneratedScenes, AMoverIsCutOutWhereTheSensorsSpacingIsAboveTheSplitToleran
                                              "parked-car-14", 0.6);
 }
 
-TEST(GeneratedScenes, AMoverTouchingAParkedCarIsSplitFromItByItsMotion) {
+// A mover in one cluster with a parked car in the parked-beside-movers scene: more than
+// `minShare` of its points in A are removed, and the cluster is split by motion into a removed
+// part and a kept one.
+void expectSplitByMotion(std::uint32_t seed, double gap, const std::string& mover, int minPoints,
+                         double minShare) {
   const auto seq =
-      sim::generateScenario("parked-beside-movers", 102, sim::sensorProfile("hdl-64e"), {0.0, 0.5});
+      sim::generateScenario("parked-beside-movers", seed, sim::sensorProfile("hdl-64e"), {0.0, gap});
   const FramePair pair = firstPairOf(seq);
   const auto result = runPipeline(pair, PipelineParams{});
-  const std::uint32_t car = objectNamed(seq, "car-squeezing").instance;
+  const std::uint32_t car = objectNamed(seq, mover).instance;
   int removed = 0, points = 0;
   for (std::size_t i = 0; i < seq.frames[0].labels.size(); ++i) {
     if (seq.frames[0].labels[i] >> 16 != car) continue;
     removed += result.a.labels[i] == static_cast<std::uint8_t>(PointLabel::Dynamic);
     ++points;
   }
-  ASSERT_GT(points, 500);
-  EXPECT_GT(static_cast<double>(removed) / points, 0.7);  // 0 when judged with the parked car
+  ASSERT_GT(points, minPoints);
+  EXPECT_GT(static_cast<double>(removed) / points, minShare);
   int splitRemoved = 0, splitKept = 0;
   for (const auto& c : result.clusters) {
     if (c.reason.find("its registration carries onto its partner") == std::string::npos) continue;
@@ -353,6 +357,16 @@ TEST(GeneratedScenes, AMoverTouchingAParkedCarIsSplitFromItByItsMotion) {
   }
   EXPECT_GE(splitRemoved, 1);
   EXPECT_GE(splitKept, 1);
+}
+
+TEST(GeneratedScenes, AMoverTouchingAParkedCarIsSplitFromItByItsMotion) {
+  expectSplitByMotion(102, 0.5, "car-squeezing", 500, 0.7);  // 0 when judged with the parked car
+}
+
+TEST(GeneratedScenes, AMoverMergedWithTheSameParkedCarInBothFramesIsSplitByItsMotion) {
+  // The oncoming car's partner holds the parked car too: 0 removed when what stays was looked for
+  // only outside the partner.
+  expectSplitByMotion(4, 0.3, "car-oncoming-squeezing", 200, 0.8);
 }
 
 // A car following a dual VLP-32C rig shows two faces 1.4 m apart (bumper and windscreen), each a
