@@ -138,6 +138,17 @@ class Registration {
 
 }  // namespace
 
+namespace {
+
+// A shift beats staying put when it aligns `minGain` more of the points, or at least as many at
+// under half the residual: a slow mover shifts by less than the inlier distance, so staying put
+// aligns its points too, only worse.
+bool beatsStaying(double share, double rmse, double stillShare, double stillRmse, double minGain) {
+  return share > stillShare + minGain || (share >= stillShare && rmse < 0.5 * stillRmse);
+}
+
+}  // namespace
+
 ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const Cloud& toCloud,
                               const Indices& to, float inlierDistance, const TrackingParams& params,
                               bool apart) {
@@ -156,15 +167,10 @@ ClusterMotion registerCluster(const Cloud& fromCloud, const Indices& from, const
       for (const float dy : {toLo.y() - fromLo.y(), toHi.y() - fromHi.y()})
         starts.push_back(registration.alignedFrom(Eigen::Vector3f(dx, dy, 0)));
   }
-  for (const ClusterMotion& moved : starts) {
-    const bool alignsMore =
-        moved.inlier_share > std::max(best.inlier_share, still.inlier_share + params.min_gain);
-    // A slow mover shifts by less than the inlier distance: staying put aligns its points too,
-    // only worse.
-    const bool alignsTighter = moved.inlier_share >= std::max(best.inlier_share, still.inlier_share) &&
-                               moved.rmse < 0.5 * still.rmse;
-    if (alignsMore || alignsTighter) best = moved;
-  }
+  for (const ClusterMotion& moved : starts)
+    if (moved.inlier_share >= best.inlier_share &&
+        beatsStaying(moved.inlier_share, moved.rmse, still.inlier_share, still.rmse, params.min_gain))
+      best = moved;
   best.settled = settled.translation;
   return best;
 }
@@ -297,12 +303,13 @@ void reconcileTracks(const ClusteredFrame& a, const ClusteredFrame& b, std::vect
     const Registration backward(b.cloud, b.clusters[j], a.cloud, a.clusters[k],
                                 inlierDistanceOf(b, b.clusters[j], bTracks[j].centroid, t), t);
     // One rigid motion explains both frames: each side's answer is refined on both, the one that
-    // aligns more of the two clusters' points together wins, and it must align tracking.min_gain
-    // more of them than staying put does.
+    // aligns more of the two clusters' points together wins, and it must beat staying put as a
+    // registration's shift must (beatsStaying).
     const ClusterMotion stillForward = forward.scored(Eigen::Vector3f::Zero());
     const ClusterMotion stillBackward = backward.scored(Eigen::Vector3f::Zero());
     const double stillShare = (stillForward.inlier_share + stillBackward.inlier_share) / 2;
-    double bestShare = -1;
+    const double stillRmse = (stillForward.rmse + stillBackward.rmse) / 2;
+    double bestShare = -1, bestRmse = 0;
     ClusterMotion bestForward = stillForward, bestBackward = stillBackward;
     for (const Eigen::Vector3f& motion :
          {Eigen::Vector3f(aTracks[k].motion.translation), Eigen::Vector3f(-bTracks[j].motion.translation)}) {
@@ -310,9 +317,11 @@ void reconcileTracks(const ClusteredFrame& a, const ClusteredFrame& b, std::vect
       const ClusterMotion there = forward.alignedFrom(motion);
       const ClusterMotion back = backward.alignedFrom(-there.translation);
       const double share = (there.inlier_share + back.inlier_share) / 2;
-      if (share > bestShare) bestShare = share, bestForward = there, bestBackward = back;
+      if (share > bestShare)
+        bestShare = share, bestRmse = (there.rmse + back.rmse) / 2, bestForward = there, bestBackward = back;
     }
-    if (bestShare <= stillShare + t.min_gain) bestForward = stillForward, bestBackward = stillBackward;
+    if (!beatsStaying(bestShare, bestRmse, stillShare, stillRmse, t.min_gain))
+      bestForward = stillForward, bestBackward = stillBackward;
     aTracks[k].motion = bestForward;
     bTracks[j].motion = bestBackward;
   });
