@@ -709,10 +709,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     // by points of the other frame where it is: a mover touching a parked car or a wall in this
     // frame, beside which its partner holds something else, or holds the same parked car (merged
     // with the mover in both frames). A point as near the partner carried as a point of the other
-    // frame unmoved (a mover sliding along itself) goes with the carried part. Each part is registered on its
-    // own, the carried one onto the partner and back, the rest in place onto the cluster holding the points
-    // it stays by; where the carried part is then seen moving and the rest is not, the cluster is
-    // split in two.
+    // frame unmoved (a mover sliding along itself) goes with the carried part. Each part is
+    // registered on its own, the carried one onto the partner and back, the rest in place onto the
+    // cluster holding the points it stays by; where the carried part is then seen moving and the
+    // rest is not, the cluster is split in two.
     const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
     auto splitByMotion = [&](int f, const ClusterSet& self, const ClusterSet& other, std::size_t k,
                              const Judged& all) -> std::vector<Judged> {

@@ -136,10 +136,6 @@ class Registration {
   const TrackingParams& params_;
 };
 
-}  // namespace
-
-namespace {
-
 // A shift beats staying put when it aligns `minGain` more of the points, or at least as many at
 // under half the residual: a slow mover shifts by less than the inlier distance, so staying put
 // aligns its points too, only worse.

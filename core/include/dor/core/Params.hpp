@@ -33,9 +33,10 @@ struct ClusterParams {
   double tolerance = 0.5;   // m, neighbour distance within a cluster, [0.01, 10]
   int min_size = 10;        // points, smaller clusters are noise, [1, 1e7]
   int max_size = 10000000;  // points, [1, 1e7]; must be >= min_size (a truck alongside has 50,000)
-  // m, [0, 10], below `tolerance`; 0: off, clusters are judged whole. A cluster is also cut at this finer
-  // distance, and judged in those parts where they disagree clearly (a car passing 0.3 m from a wall or a
-  // parked car is one cluster at `tolerance`). Used with the visibility mode only.
+  // m, [0, 10], below `tolerance`; 0: off, clusters are judged whole. A cluster is also cut at
+  // this finer distance, and judged in those parts where they disagree clearly (a car passing
+  // 0.3 m from a wall or a parked car is one cluster at `tolerance`). Used with the visibility
+  // mode only.
   double split_tolerance = 0.2;
 };
 
