@@ -369,12 +369,13 @@ std::vector<std::vector<std::size_t>> partsOfClusters(const FrameStages& fs, std
 }
 
 // The points of a split cluster that no part holds (pieces below cluster.min_size) go with the
-// part whose centroid is nearest.
+// part whose centroid is nearest, after the parts were judged: each part's reason says how many.
 template <typename Judged>
 void addFragments(std::vector<Judged>& parts, const Indices& whole, const Cloud& cloud) {
   std::vector<char> inPart(cloud.size(), 0);
   for (const auto& j : parts)
     for (int i : j.cluster.indices) inPart[static_cast<std::size_t>(i)] = 1;
+  std::vector<std::size_t> added(parts.size(), 0);
   for (int i : whole) {
     if (inPart[static_cast<std::size_t>(i)]) continue;
     const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
@@ -382,7 +383,13 @@ void addFragments(std::vector<Judged>& parts, const Indices& whole, const Cloud&
       return (x.cluster.centroid - p).squaredNorm() < (y.cluster.centroid - p).squaredNorm();
     });
     nearest->cluster.indices.push_back(i);
+    ++added[static_cast<std::size_t>(nearest - parts.begin())];
   }
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    if (added[k] > 0)
+      parts[k].cluster.reason +=
+          "; judged on its " + std::to_string(parts[k].cluster.indices.size() - added[k]) +
+          " points, then joined by " + std::to_string(added[k]) + " of pieces below cluster.min_size";
 }
 }  // namespace
 

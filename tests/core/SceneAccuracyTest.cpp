@@ -579,3 +579,25 @@ TEST(GeneratedScenes, ARigIsJudgedFromEachPointsOwnSensor) {
   ASSERT_EQ(perSensor.sensor_resolution[0].size(), 2u);
   EXPECT_EQ(single.sensor_resolution[0].size(), 1u);
 }
+
+// An oncoming truck in one cluster with a parked truck in B, cut at the split tolerance into
+// parts and pieces below cluster.min_size; the pieces join the nearest part after it was judged,
+// and its reason says on how many points it was judged and how many joined it.
+TEST(GeneratedScenes, APartJoinedByPiecesAfterItWasJudgedSaysSo) {
+  const auto seq = sim::generateScenario("oncoming", 4, sim::sensorProfile("hdl-64e"), {0.0, 0.3});
+  const auto result = runPipeline(firstPairOf(seq), PipelineParams{});
+  int joined = 0;
+  for (const auto& c : result.clusters) {
+    const auto at = c.reason.find("; judged on its ");
+    if (at == std::string::npos) continue;
+    ++joined;
+    std::size_t judgedOn = 0, pieces = 0;
+    ASSERT_EQ(std::sscanf(c.reason.c_str() + at, "; judged on its %zu points, then joined by %zu", &judgedOn,
+                          &pieces),
+              2)
+        << c.reason;
+    EXPECT_GT(pieces, 0u);
+    EXPECT_EQ(judgedOn + pieces + c.taken_along.size(), c.indices.size()) << c.reason;
+  }
+  EXPECT_GT(joined, 0);
+}
