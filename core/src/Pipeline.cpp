@@ -732,16 +732,9 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       const Indices& members = self.clusters[k];
       const Indices& partnerMembers = other.clusters[static_cast<std::size_t>(track.partner)];
       const PointIndex partner(otherCloud, partnerMembers);
-      // The other frame's non-ground points around the cluster.
-      const Eigen::Vector3f low = all.cluster.min.array() - tolerance,
-                            high = all.cluster.max.array() + tolerance;
+      // What stays is looked for among all the other frame's non-ground points (its rest index).
+      const PointIndex& besides = *other.frame.restIndex;
       const std::vector<int>& otherClusterOf = clusterOf[static_cast<std::size_t>(1 - f)];
-      Indices around;
-      for (int i : other.frame.ground.rest) {
-        const Eigen::Vector3f q = otherCloud[static_cast<std::size_t>(i)].getVector3fMap();
-        if ((q.array() >= low.array()).all() && (q.array() <= high.array()).all()) around.push_back(i);
-      }
-      const PointIndex besides(otherCloud, around);
       // Each point with the hypothesis that puts it nearer a point of the other frame.
       Indices carried, stays, neither;
       std::map<int, int> byCluster;  // points of `stays` by the other frame's cluster they stay by
