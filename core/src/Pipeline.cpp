@@ -781,8 +781,9 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     // of it: a mover touching something larger (a cyclist riding 0.16 m from a parked truck), the
     // whole registered as the larger one. Cut at 1.5 sample spacings of its sensor at its range
     // (the pieces of one surface stay whole, as joinAcrossScanLines joins lines), the pieces
-    // holding tracking.min_points of those vacated places, together smaller than half the
-    // cluster, are registered on their own onto its partner from no shift, the rest in place; where
+    // holding tracking.min_points of those vacated places, or mostly vacated (the small pieces of
+    // the mover that the cut leaves), are registered on their own onto its partner from no shift,
+    // the rest in place; where
     // the pieces are then seen moving and the rest is not, the cluster is split in two. A sensor
     // whose spacing there is not below cluster.tolerance cuts nothing the clustering did not.
     auto splitByVacated = [&](int f, const ClusterSet& self, const ClusterSet& other, std::size_t k,
@@ -810,11 +811,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       for (Indices& piece : extractClustersFast(cloud, members, fine)) {
         std::size_t v = 0;
         for (int i : piece) v += evidenceOf[static_cast<std::size_t>(i)] == Evidence::Vacated;
-        Indices& into = v >= minPoints ? carried : stays;
+        Indices& into = v >= minPoints || 2 * v > piece.size() ? carried : stays;
         into.insert(into.end(), piece.begin(), piece.end());
       }
-      if (carried.size() < minPoints || stays.size() < minPoints || carried.size() >= members.size() / 2)
-        return {};
+      if (carried.size() < minPoints || stays.size() < minPoints) return {};
       char why[240];
       std::snprintf(
           why, sizeof why,

@@ -308,7 +308,7 @@ void expectCutOutWhereTheOtherFrameSawThroughIt(const std::string& sensor, const
     }
   }
   ASSERT_GT(moverPoints, 200);
-  ASSERT_GT(stillPoints, 4 * moverPoints);
+  ASSERT_GT(stillPoints, moverPoints / 2);
   EXPECT_GT(static_cast<double>(moverRemoved) / moverPoints, minShare);
   EXPECT_LT(stillRemoved, moverRemoved / 10) << "at the seam";
   ASSERT_FALSE(cutOut.empty());
@@ -329,6 +329,20 @@ TEST(GeneratedScenes, AMoverIsCutOutWhereTheSensorsSpacingIsAboveTheSplitToleran
   // none of it removed in A when cut only below the split tolerance, 83 % now.
   expectCutOutWhereTheOtherFrameSawThroughIt("vlp-32c-dual", "cyclists", 1, 0.5, "cyclist-ahead",
                                              "parked-car-14", 0.6);
+}
+
+TEST(GeneratedScenes, AMoverCutOutOfAHeldClusterTakesItsSmallMostlyVacatedPieces) {
+  // A car squeezing past a parked car, cut at 0.11 m into two large pieces and many small ones:
+  // 77 % removed in A when only pieces holding tracking.min_points vacated places were cut out.
+  expectCutOutWhereTheOtherFrameSawThroughIt("hdl-64e", "parked-beside-movers", 5, 0.3, "car-squeezing",
+                                             "parked-right-2", 0.8);
+}
+
+TEST(GeneratedScenes, AMoverIsCutOutOfAHeldClusterEvenWhereItIsMostOfIt) {
+  // The same car 0.5 s on: its vacated pieces hold more than half the cluster (49 % of its points
+  // vacated, kept as a whole); 77 % removed when a cut had to leave the larger part behind.
+  expectCutOutWhereTheOtherFrameSawThroughIt("hdl-64e", "parked-beside-movers", 5, 0.5, "car-squeezing",
+                                             "parked-right-2", 0.85);
 }
 
 // A mover in one cluster with a parked car in the parked-beside-movers scene: more than
