@@ -506,7 +506,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       if (c.visibility.enabled) {
         self.matched = matchedPoints(*self.judged, self.ground.rest, *other.image, c, self.judgedSensors);
         self.evidence = visibilityEvidence(*self.judged, self.ground.rest, self.matched, *other.image, c,
-                                           self.judgedSensors);
+                                           self.judgedSensors, self.image.get());
       } else {
         self.evidence = octreeChange(*self.judged, self.ground.rest, *other.judged, other.outliers.inliers, c,
                                      self.judgedSensors);
@@ -598,7 +598,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       forBoth([&](FrameStages& self, const Frame&, const Eigen::Matrix4d&) {
         const FrameStages& other = &self == &A ? B : A;
         self.evidence = visibilityEvidence(*self.judged, self.ground.rest, self.matched, *other.image, c,
-                                           self.judgedSensors);
+                                           self.judgedSensors, self.image.get());
       });
     } else {
       judgeChanges(c);

@@ -125,6 +125,26 @@ float RangeImage::rangeBetweenBeams(const Eigen::Vector3f& p, int window) const 
   return 1 / ((1 - t) / below + t / above);
 }
 
+bool RangeImage::narrowerThanAColumn(const Eigen::Vector3f& p, float margin) const {
+  int row, col;
+  if (rowCount_ == 0 || !cellOf(p, row, col) || row < firstRow_ || row >= firstRow_ + rowCount_) return false;
+  const float beyond = rangeTo(p) + margin;
+  const float elevation = elevationOf(p);
+  // The returns of p's own beam (within half a row of its elevation) in the next column `step`
+  // on: some, and all farther.
+  const auto fartherBeside = [&](int step) {
+    const std::size_t c = cell(row, (col + step + cols_) % cols_);
+    bool any = false;
+    for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i)
+      if (std::abs(elevation_[i] - elevation) <= 0.5 * elRes_) {
+        if (range_[i] <= beyond) return false;
+        any = true;
+      }
+    return any;
+  };
+  return fartherBeside(-1) && fartherBeside(1);
+}
+
 bool RangeImage::hasPointWithin(const Eigen::Vector3f& p, float distance) const {
   if (x_.empty()) return false;
   const float radius2 = distance * distance;

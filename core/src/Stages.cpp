@@ -248,7 +248,8 @@ std::vector<char> matchedPoints(const Cloud& cloud, const Indices& query, const 
 
 std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& query,
                                          const std::vector<char>& matched, const SensorImages& reference,
-                                         const ChangeParams& params, const FrameSensors& querySensors) {
+                                         const ChangeParams& params, const FrameSensors& querySensors,
+                                         const SensorImages* own) {
   std::vector<Evidence> result(query.size());
   // What one sensor of the reference saw along its own ray to p, ranked: a return right there
   // outweighs one nearer (the place hidden from that sensor), which outweighs a ray through the
@@ -273,6 +274,16 @@ std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& quer
     Seen best = Nothing;
     for (const RangeImage& image : reference.images())
       best = std::max(best, seenBy(image, p.getVector3fMap()));
+    // What the query's own sensor saw beside a place its rays found narrower than a column: that
+    // another scan's rays passed by it, not through it.
+    if (best == Through && own) {
+      const RangeImage& mine = own->images()[static_cast<std::size_t>(querySensors.sensorOf(query[q]))];
+      const float range = mine.rangeTo(p.getVector3fMap());
+      if (mine.narrowerThanAColumn(
+              p.getVector3fMap(),
+              static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range)))
+        best = Nothing;
+    }
     switch (best) {
       case Nothing:
         return Evidence::Unobserved;

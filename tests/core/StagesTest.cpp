@@ -347,3 +347,42 @@ TEST(Stages, ARigsPlacesAreJudgedAlongEachSensorsOwnRays) {
       visibilityEvidence(query, finiteIndices(query), notMatched, fromBetween, params, oneOrigin).front(),
       Evidence::Vacated);
 }
+
+// A sign post 60 m away, narrower than the 0.2-deg columns of the sensor, in front of a wall at
+// 70 m; B's columns fall 0.08 deg aside, each of its rays passing 8 cm beside the post to the
+// wall. Only A's own returns beside the post tell that the rays passed by rather than through:
+// judged with them, the post is unobserved; a parked car as wide as eleven columns, which B saw
+// through just the same, is still vacated.
+TEST(Stages, APlaceNarrowerThanAColumnIsNotSeenThroughByRaysBesideIt) {
+  ScanResolution resolution;
+  resolution.azimuth_rad = 2 * M_PI / 1800;
+  resolution.elevation_rad = M_PI / 180;
+  const auto at = [&](double columns, double rows, double range) {
+    const double azimuth = columns * resolution.azimuth_rad, elevation = rows * resolution.elevation_rad;
+    return Point{static_cast<float>(range * std::cos(elevation) * std::cos(azimuth)),
+                 static_cast<float>(range * std::cos(elevation) * std::sin(azimuth)),
+                 static_cast<float>(range * std::sin(elevation)), 0};
+  };
+  // A: the post in column 0, the car in columns 20 to 30, the wall elsewhere; B: the wall only.
+  Cloud a, b;
+  Indices post, car;
+  for (int row = -3; row < 3; ++row)
+    for (int column = -10; column < 40; ++column) {
+      const bool onPost = column == 0, onCar = column >= 20 && column <= 30;
+      if (onPost) post.push_back(static_cast<int>(a.size()));
+      if (onCar) car.push_back(static_cast<int>(a.size()));
+      a.push_back(at(column + 0.5, row + 0.5, onPost || onCar ? 60 : 70));
+      b.push_back(at(column + 0.1, row + 0.5, 70));
+    }
+  const ChangeParams params;
+  const FrameSensors sensor;
+  const SensorImages imageOfA(a, finiteIndices(a), sensor, {resolution});
+  const SensorImages imageOfB(b, finiteIndices(b), sensor, {resolution});
+  const auto evidenceOf = [&](const Indices& query, const SensorImages* own) {
+    const auto matched = matchedPoints(a, query, imageOfB, params, sensor);
+    return visibilityEvidence(a, query, matched, imageOfB, params, sensor, own);
+  };
+  for (const Evidence e : evidenceOf(post, nullptr)) EXPECT_EQ(e, Evidence::Vacated);
+  for (const Evidence e : evidenceOf(post, &imageOfA)) EXPECT_EQ(e, Evidence::Unobserved);
+  for (const Evidence e : evidenceOf(car, &imageOfA)) EXPECT_EQ(e, Evidence::Vacated);
+}

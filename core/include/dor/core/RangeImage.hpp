@@ -39,6 +39,10 @@ class RangeImage {
   // surface seen at a grazing angle (a pavement) the beam below returns nearer, the one above
   // farther: neither alone says whether the place is empty.
   float rangeBetweenBeams(const Eigen::Vector3f& p, int window) const;
+  // Whether `p` (one of the image's points) lies on a surface narrower than a column: the returns
+  // of its own beam in the next column each way are all farther than p by `margin` (a pole or a
+  // sign at range, between whose columns another scan's rays see past it though nothing moved).
+  bool narrowerThanAColumn(const Eigen::Vector3f& p, float margin) const;
   // Whether a point of the image lies nearer than `distance` to `p` (squared distances compared
   // in float, as PointIndex::nearestWithin decides). Exact: it reads every cell in the directions
   // a point that near can have.

@@ -64,11 +64,14 @@ std::vector<Evidence> visibilityChange(const Cloud& cloud, const Indices& query,
 // have a reference point within the match tolerance, then the evidence of each from those
 // answers and the images of the reference's sensors. A place one of them saw right there is
 // Matched; else one that saw something nearer (along its own ray) makes it Occluded; else one
-// that saw through it Vacated; else it is Unobserved.
+// that saw through it Vacated; else it is Unobserved. With `own` (the images of the query's own
+// sensors), a place those found narrower than a column is not Vacated (see
+// RangeImage::narrowerThanAColumn) but Unobserved.
 std::vector<char> matchedPoints(const Cloud& cloud, const Indices& query, const SensorImages& reference,
                                 const ChangeParams& params, const FrameSensors& querySensors);
 std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& query,
                                          const std::vector<char>& matched, const SensorImages& reference,
-                                         const ChangeParams& params, const FrameSensors& querySensors);
+                                         const ChangeParams& params, const FrameSensors& querySensors,
+                                         const SensorImages* own = nullptr);
 
 }  // namespace dor
