@@ -783,9 +783,9 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
     // (the pieces of one surface stay whole, as joinAcrossScanLines joins lines), the pieces
     // holding tracking.min_points of those vacated places, or mostly vacated (the small pieces of
     // the mover that the cut leaves), are registered on their own onto its partner from no shift,
-    // the rest in place; where
-    // the pieces are then seen moving and the rest is not, the cluster is split in two. A sensor
-    // whose spacing there is not below cluster.tolerance cuts nothing the clustering did not.
+    // the rest in place; where the pieces are then seen moving and the rest is not, the cluster
+    // is split in two, whichever part is larger. A sensor whose spacing there is not below
+    // cluster.tolerance cuts nothing the clustering did not.
     auto splitByVacated = [&](int f, const ClusterSet& self, const ClusterSet& other, std::size_t k,
                               const Judged& all) -> std::vector<Judged> {
       const ClusterTrack& track = self.tracks[k];
@@ -839,8 +839,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         // Cut where its parts clearly disagree: a mover touching a wall, a hedge or a parked car.
         // A part is cut out as a mover only when it is seen moving (see seenMoving); another stays
         // behind as static when larger than a vehicle, or when its own registration found no
-        // motion and the mover's motion does not carry it: the rest of a vehicle slides along
-        // itself with it (a truck's side, seen apart, looks still).
+        // motion and the mover's motion, one the decision gave weight, does not carry it: the
+        // rest of a vehicle slides along itself with it (a truck's side, seen apart, looks still).
         auto staysBehind = [&](const Judged& j, const Judged& mover) {
           if (j.cluster.dynamic || j.cluster.ambiguous || -j.cluster.score < params.decision.ambiguity)
             return false;
@@ -848,11 +848,26 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
             return true;
           const Cue* motion = findCue(j.cluster, "motion");
           if (!motion || motion->vote >= 0) return false;
+          // A motion the decision gave no weight (a slice registered onto another object) says
+          // nothing of what it would carry.
+          const Cue* moverMotion = findCue(mover.cluster, "motion");
+          if (!(moverMotion->weight > 0)) return false;
           const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
           const double still = alignedShare(*fs.judged, j.cluster.indices, *other.restIndex,
                                             Eigen::Vector3f::Zero(), tolerance);
+          // Carried by the mover's motion: a point it aligns, or one whose place the other frame
+          // saw empty (the trailing end of a side sliding along itself, which no shift aligns).
+          const auto& evidenceOf = evidence[static_cast<std::size_t>(f)];
+          std::size_t carriedOrLeft = 0;
+          for (int i : j.cluster.indices) {
+            const Eigen::Vector3f p = (*fs.judged)[static_cast<std::size_t>(i)].getVector3fMap();
+            carriedOrLeft += evidenceOf[static_cast<std::size_t>(i)] == Evidence::Vacated ||
+                             other.restIndex->nearestWithin(p + mover.translation, tolerance).index >= 0;
+          }
           const double carried =
-              alignedShare(*fs.judged, j.cluster.indices, *other.restIndex, mover.translation, tolerance);
+              j.cluster.indices.empty()
+                  ? 0.0
+                  : static_cast<double>(carriedOrLeft) / static_cast<double>(j.cluster.indices.size());
           return still - carried >= params.change.tracking.min_gain;
         };
         const bool cut = std::any_of(split.begin(), split.end(), [&](const Judged& mover) {

@@ -345,6 +345,16 @@ TEST(GeneratedScenes, AMoverIsCutOutOfAHeldClusterEvenWhereItIsMostOfIt) {
                                              "parked-right-2", 0.85);
 }
 
+TEST(GeneratedScenes, ASliceRegisteredOntoAnotherObjectDoesNotCutAVehicleApart) {
+  // An oncoming truck clustered in parts: a 24-point slice of it, registered onto a lamp post at
+  // 33 m/s (a motion given no weight), was the mover by whose motion the truck's side stayed
+  // behind: 5 % of the truck removed in A.
+  const auto [removed, points] =
+      removedInScenario("truck-hiding-parked", 5, "hdl-64e", 0.3, "truck-oncoming");
+  ASSERT_GT(points, 1500);
+  EXPECT_GT(removed, 0.9);
+}
+
 // A mover in one cluster with a parked car in the parked-beside-movers scene: more than
 // `minShare` of its points in A are removed, and the cluster is split by motion into a removed
 // part and a kept one.
