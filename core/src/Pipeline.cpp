@@ -851,7 +851,7 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           // A motion the decision gave no weight (a slice registered onto another object) says
           // nothing of what it would carry.
           const Cue* moverMotion = findCue(mover.cluster, "motion");
-          if (!(moverMotion->weight > 0)) return false;
+          if (!moverMotion || !(moverMotion->weight > 0)) return false;
           const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
           const double still = alignedShare(*fs.judged, j.cluster.indices, *other.restIndex,
                                             Eigen::Vector3f::Zero(), tolerance);
