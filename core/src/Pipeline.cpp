@@ -855,19 +855,8 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
           const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
           const double still = alignedShare(*fs.judged, j.cluster.indices, *other.restIndex,
                                             Eigen::Vector3f::Zero(), tolerance);
-          // Carried by the mover's motion: a point it aligns, or one whose place the other frame
-          // saw empty (the trailing end of a side sliding along itself, which no shift aligns).
-          const auto& evidenceOf = evidence[static_cast<std::size_t>(f)];
-          std::size_t carriedOrLeft = 0;
-          for (int i : j.cluster.indices) {
-            const Eigen::Vector3f p = (*fs.judged)[static_cast<std::size_t>(i)].getVector3fMap();
-            carriedOrLeft += evidenceOf[static_cast<std::size_t>(i)] == Evidence::Vacated ||
-                             other.restIndex->nearestWithin(p + mover.translation, tolerance).index >= 0;
-          }
           const double carried =
-              j.cluster.indices.empty()
-                  ? 0.0
-                  : static_cast<double>(carriedOrLeft) / static_cast<double>(j.cluster.indices.size());
+              alignedShare(*fs.judged, j.cluster.indices, *other.restIndex, mover.translation, tolerance);
           return still - carried >= params.change.tracking.min_gain;
         };
         const bool cut = std::any_of(split.begin(), split.end(), [&](const Judged& mover) {
