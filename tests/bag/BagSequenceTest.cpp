@@ -260,6 +260,45 @@ TEST(BagSequence, ABrokenStructureIsRefusedBeforeRosbagReadsIt) {
             prefix + "the chunk at byte " + std::to_string(chunk.at) + " does not decompress as bz2)");
 }
 
+// A pose message whose type's checksum is not its type's (fuzzing found rosbag then handing back
+// no message, read as one) or whose transform count runs past it (ROS would allocate the
+// transforms it claims before reading them) is refused, naming the message.
+TEST(BagSequence, APoseMessageThatIsNotWhatItsTypeSaysIsRefusedNamingIt) {
+  TempDir dir("bag_pose_messages");
+  const std::string bytes = sim::test::readBytes(bagFile());
+  const auto write = [&](const std::string& corrupt) {
+    const std::string path = (dir.path() / "poses.bag").string();
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << corrupt;
+    return path;
+  };
+
+  std::string otherChecksum = bytes;
+  const std::string tfChecksum = ros::message_traits::md5sum<tf2_msgs::TFMessage>();
+  int connections = 0;
+  for (auto at = otherChecksum.find("topic=/tf_static"); at != std::string::npos;
+       at = otherChecksum.find("topic=/tf_static", at + 1)) {
+    const auto md5 = otherChecksum.find("md5sum=" + tfChecksum, at);
+    ASSERT_NE(md5, std::string::npos);
+    otherChecksum[md5 + 7] = tfChecksum[0] == '0' ? '1' : '0';
+    ++connections;
+  }
+  ASSERT_GT(connections, 0);
+  const auto checksum = errorOf([&] { openBagSequence(write(otherChecksum), "/points", "/odom"); });
+  EXPECT_NE(checksum.find("/tf_static #0: cannot read (not a tf2_msgs/TFMessage (its md5sum is "),
+            std::string::npos)
+      << checksum;
+
+  // The mounting's message on /tf_static is written first: its transform count comes before the
+  // first transform's seq, stamp and frame id "base_link".
+  std::string countPastTheEnd = bytes;
+  const auto frame = countPastTheEnd.find(std::string("\x09\0\0\0base_link", 13));
+  ASSERT_NE(frame, std::string::npos);
+  countPastTheEnd.replace(frame - 16, 4, "\xff\xff\xff\x7f");
+  const auto count = errorOf([&] { openBagSequence(write(countPastTheEnd), "/points", "/tf"); });
+  EXPECT_NE(count.find("/tf_static #0: cannot read (a field runs past the message's end)"), std::string::npos)
+      << count;
+}
+
 TEST(BagSequence, RejectsLayoutsItCannotReadNamingTheFields) {
   TempDir dir("bag_layouts");
   const auto readError = [&](const std::function<void(sensor_msgs::PointCloud2&)>& edit) {

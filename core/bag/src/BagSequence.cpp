@@ -78,6 +78,91 @@ void addTransforms(PoseBuffer& buffer, const tf2_msgs::TFMessage& message, bool 
   }
 }
 
+// A message's serialized bytes, walked field by field before ROS deserializes them: ROS's
+// deserializer sizes each array by its length field before it reads the elements, so a length
+// beyond the message would allocate gigabytes.
+class SerializedMessage {
+ public:
+  explicit SerializedMessage(const rosbag::MessageInstance& m) : bytes_(m.size()) {
+    ros::serialization::OStream out(bytes_.data(), static_cast<std::uint32_t>(bytes_.size()));
+    m.write(out);
+  }
+
+  void skip(std::size_t n) {
+    if (n > bytes_.size() - at_) throw std::runtime_error("a field runs past the message's end");
+    at_ += n;
+  }
+
+  std::size_t length() {
+    skip(4);
+    std::uint32_t n;
+    std::memcpy(&n, bytes_.data() + at_ - 4, 4);
+    return n;
+  }
+
+  void header() {
+    skip(4 + 8);     // seq, stamp
+    skip(length());  // frame_id
+  }
+
+  template <class Message>
+  boost::shared_ptr<Message> deserialize() {
+    auto message = boost::make_shared<Message>();
+    ros::serialization::IStream in(bytes_.data(), static_cast<std::uint32_t>(bytes_.size()));
+    ros::serialization::deserialize(in, *message);
+    return message;
+  }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+  std::size_t at_ = 0;
+};
+
+void walkPointCloud2(SerializedMessage& m) {
+  m.header();
+  m.skip(4 + 4);  // height, width
+  const std::size_t fields = m.length();
+  for (std::size_t f = 0; f < fields; ++f) {
+    m.skip(m.length());  // name
+    m.skip(4 + 1 + 4);   // offset, datatype, count
+  }
+  m.skip(1 + 4 + 4);   // is_bigendian, point_step, row_step
+  m.skip(m.length());  // data
+}
+
+void walkOdometry(SerializedMessage& m) {
+  m.header();
+  m.skip(m.length());             // child_frame_id
+  m.skip(8 * (7 + 36 + 6 + 36));  // pose, its covariance, twist, its covariance
+}
+
+void walkTfMessage(SerializedMessage& m) {
+  const std::size_t transforms = m.length();
+  for (std::size_t t = 0; t < transforms; ++t) {
+    m.header();
+    m.skip(m.length());   // child_frame_id
+    m.skip(8 * (3 + 4));  // translation, rotation
+  }
+}
+
+// The message as `Message`, once its type's checksum and its layout are checked; `where` names it.
+template <class Message>
+boost::shared_ptr<Message> readChecked(const rosbag::MessageInstance& m, void (*walk)(SerializedMessage&),
+                                       const std::string& where = {}) {
+  const std::string type = ros::message_traits::datatype<Message>();
+  try {
+    if (!m.isType<Message>())
+      throw std::runtime_error("not a " + type + " (its md5sum is " + m.getMD5Sum() + ", " + type + "'s is " +
+                               ros::message_traits::md5sum<Message>() + ")");
+    SerializedMessage bytes(m);
+    walk(bytes);
+    return bytes.deserialize<Message>();
+  } catch (const std::exception& e) {
+    if (where.empty()) throw;
+    throw std::runtime_error(where + ": cannot read (" + e.what() + ")");
+  }
+}
+
 class BagScans final : public ScanSequence {
  public:
   BagScans(const std::string& file, const std::string& topic, const std::string& poseTopic)
@@ -137,50 +222,13 @@ class BagScans final : public ScanSequence {
 
   std::string where(std::size_t i) const { return file_ + " " + topic_ + " #" + std::to_string(i); }
 
-  // The message's serialized bytes, once each string and array length in them is checked: ROS's
-  // deserializer sizes each by its length field before it reads the bytes, and a length beyond
-  // the message would allocate gigabytes.
-  static std::vector<std::uint8_t> checkedBytes(const rosbag::MessageInstance& m) {
-    std::vector<std::uint8_t> bytes(m.size());
-    ros::serialization::OStream out(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
-    m.write(out);
-    std::size_t at = 0;
-    const auto skip = [&](std::size_t n) {
-      if (n > bytes.size() - at) throw std::runtime_error("a field runs past the message's end");
-      at += n;
-    };
-    const auto length = [&] {
-      skip(4);
-      std::uint32_t n;
-      std::memcpy(&n, bytes.data() + at - 4, 4);
-      return static_cast<std::size_t>(n);
-    };
-    skip(4 + 8);     // header.seq, header.stamp
-    skip(length());  // header.frame_id
-    skip(4 + 4);     // height, width
-    const std::size_t fields = length();
-    for (std::size_t f = 0; f < fields; ++f) {
-      skip(length());   // name
-      skip(4 + 1 + 4);  // offset, datatype, count
-    }
-    skip(1 + 4 + 4);  // is_bigendian, point_step, row_step
-    skip(length());   // data
-    return bytes;
-  }
-
   sensor_msgs::PointCloud2::ConstPtr instantiate(std::size_t i) const {
     if (i >= messages_.size())
       throw std::runtime_error(file_ + ": " + topic_ + " has " + std::to_string(messages_.size()) +
                                " scans, no scan " + std::to_string(i));
     const std::lock_guard lock(mutex_);  // one reader at a time: rosbag::Bag is not thread-safe
     try {
-      if (!messages_[i].isType<sensor_msgs::PointCloud2>())
-        throw std::runtime_error("not a " + std::string(kPointCloud));
-      std::vector<std::uint8_t> bytes = checkedBytes(messages_[i]);
-      auto message = boost::make_shared<sensor_msgs::PointCloud2>();
-      ros::serialization::IStream in(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
-      ros::serialization::deserialize(in, *message);
-      return message;
+      return readChecked<sensor_msgs::PointCloud2>(messages_[i], walkPointCloud2);
     } catch (const std::exception& e) {
       throw std::runtime_error(where(i) + ": cannot read (" + e.what() + ")");
     }
@@ -216,19 +264,23 @@ class BagScans final : public ScanSequence {
       std::vector<std::string> wanted = {poseTopic};
       if (poseTopic != kTfStatic) wanted.push_back(kTfStatic);
       rosbag::View view(bag_, rosbag::TopicQuery(wanted));
+      std::map<std::string, std::size_t> read;  // messages per topic, to name the one that fails
       for (const auto& m : view) {
+        const std::string where = m.getTopic() + " #" + std::to_string(read[m.getTopic()]++);
         if (m.getTopic() == kTfStatic && m.getDataType() == kTf) {
-          addTransforms(*poses_, *m.instantiate<tf2_msgs::TFMessage>(), poseTopic != kTfStatic);
+          addTransforms(*poses_, *readChecked<tf2_msgs::TFMessage>(m, walkTfMessage, where),
+                        poseTopic != kTfStatic);
         } else if (m.getTopic() != poseTopic) {
           continue;
-        } else if (auto odometry = m.instantiate<nav_msgs::Odometry>()) {
+        } else if (m.getDataType() == kOdometry) {
+          const auto odometry = readChecked<nav_msgs::Odometry>(m, walkOdometry, where);
           const auto& p = odometry->pose.pose.position;
           const auto& q = odometry->pose.pose.orientation;
           odometryChild_ = frameId(odometry->child_frame_id);
           poses_->addSample(frameId(odometry->header.frame_id), odometryChild_,
                             odometry->header.stamp.toSec(), isometry(p.x, p.y, p.z, q.w, q.x, q.y, q.z));
-        } else if (auto tf = m.instantiate<tf2_msgs::TFMessage>()) {
-          addTransforms(*poses_, *tf, false);
+        } else if (m.getDataType() == kTf) {
+          addTransforms(*poses_, *readChecked<tf2_msgs::TFMessage>(m, walkTfMessage, where), false);
         }
       }
     } catch (const std::exception& e) {
