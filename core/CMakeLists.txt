@@ -6,6 +6,7 @@ add_library(dor_core STATIC
   src/Kitti.cpp
   src/Stages.cpp
   src/Pipeline.cpp
+  src/ClusterJudging.cpp
   src/Report.cpp
   src/Inputs.cpp
   src/Evaluation.cpp

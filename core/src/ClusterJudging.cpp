@@ -1,0 +1,471 @@
+#include "ClusterJudging.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <utility>
+
+#include "dor/core/Decision.hpp"
+#include "dor/core/FastStages.hpp"
+#include "dor/core/Growth.hpp"
+
+namespace dor {
+namespace {
+
+std::vector<Evidence> membersEvidence(const Indices& members, const std::vector<Evidence>& evidenceOf) {
+  std::vector<Evidence> out;
+  out.reserve(members.size());
+  for (int i : members) out.push_back(evidenceOf[static_cast<std::size_t>(i)]);
+  return out;
+}
+
+// The track of a part split from cluster k (see splitByMotion), in place of k's.
+struct PartTrack {
+  int partner = -1;       // cluster of the other frame, -1 for none
+  ClusterMotion forward;  // the part onto the partner
+  ClusterMotion back;     // the partner onto the part
+};
+
+// The points that a cluster's tracked translation carries: `members`, and the clusters of its
+// frame within a vehicle's extent whose own tracks agree with it within the match tolerance. An
+// object the clustering cut in two (a car's bumper, its lower body's top too grazing to be seen,
+// apart from its rear window) fills with one part places the other part left.
+Indices carriedWith(const ClusterSet& self, std::size_t k, const Indices& members,
+                    const Eigen::Vector3f& translation, const PipelineParams& params) {
+  Indices carried = members;
+  const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
+  if (translation.norm() <= tolerance) return carried;  // no place left to ask about
+  const ClusterTrack& own = self.tracks[k];
+  const auto reach = static_cast<float>(params.change.tracking.max_extent);
+  for (std::size_t j = 0; j < self.tracks.size(); ++j) {
+    const ClusterTrack& t = self.tracks[j];
+    if (j == k || t.partner < 0 || (t.motion.translation - translation).head<2>().norm() > tolerance ||
+        (t.centroid - own.centroid).head<2>().norm() > reach)
+      continue;
+    carried.insert(carried.end(), self.clusters[j].begin(), self.clusters[j].end());
+  }
+  return carried;
+}
+
+// What the decision weighs for cluster k of `fs` (or for a part of it, with `part`).
+ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const ClusterSet& other, bool fromA,
+                               std::size_t k, const std::vector<Evidence>& sweptEvidenceOf,
+                               const std::vector<Evidence>& otherSweptEvidenceOf,
+                               const BackgroundMotion& background, double gap, const PipelineParams& params,
+                               const PartTrack* part = nullptr) {
+  ClusterEvidence e;
+  e.points = static_cast<int>(c.indices.size());
+  e.observed = c.observed;
+  e.vacated = c.vacated;
+  e.occluded = c.occluded;
+  e.unobserved = c.unobserved;
+  e.gap = gap;
+  e.transform_error = background.shift.norm();
+  e.match_tolerance = params.change.visibility.match_tolerance;
+  const TrackingParams& t = params.change.tracking;
+  const FrameStages& fs = self.frame;
+  const ClusterTrack& track = self.tracks[k];
+  const int partnerOf = part ? part->partner : track.partner;
+  e.tracked = partnerOf >= 0;
+  if (!e.tracked) {
+    const Eigen::Vector3f extent = c.max - c.min;
+    e.untracked = e.points < t.min_points ? "fewer than " + std::to_string(t.min_points) + " points"
+                  : extent.head<2>().maxCoeff() > t.max_extent
+                      ? "larger than " + std::to_string(static_cast<int>(t.max_extent)) + " m"
+                      : "no partner in the other frame";
+    return e;
+  }
+  const ClusterMotion& motion = part ? part->forward : track.motion;
+  const Eigen::Vector3f& translation = motion.translation;  // maps this frame onto the other
+  // As a motion from A to B, against the background's.
+  e.shift = (fromA ? translation : Eigen::Vector3f(-translation)).head<2>() - background.shift;
+  e.aligned_share = motion.inlier_share;
+  // (A part's own shape is not measured: its motion counts whole, as far as its swept places confirm.)
+  e.face_normal = part ? Eigen::Vector2f::Zero() : track.face_normal;
+  // A part split from its cluster is checked by its partner registered back onto it.
+  e.mutual = part || mutualPartner(self.tracks, other.tracks, k);
+  if (e.mutual) {
+    const ClusterMotion& reverse =
+        part ? part->back : other.tracks[static_cast<std::size_t>(track.partner)].motion;
+    e.reverse_error = (translation + reverse.translation).head<2>().norm();
+    e.reverse_aligned_share = reverse.inlier_share;
+  }
+  // The places its registered translation left, and where its partner's did: the evidence was
+  // taken through the same B-to-A transform, so the translation to test is the registered one,
+  // background included.
+  const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
+  e.registered_shift = translation.head<2>().norm();
+  const SweptPoints left = sweptPoints(*fs.judged, c.indices, membersEvidence(c.indices, sweptEvidenceOf),
+                                       carriedWith(self, k, c.indices, translation, params), translation,
+                                       tolerance, *other.frame.judged, *other.frame.restIndex);
+  e.swept_observed = left.observed;
+  e.swept_vacated = left.vacated;
+  // (Where a split part's partner arrived is not asked: the partner may hold more than the part.)
+  if (e.mutual && !part) {
+    const ClusterTrack& partnerTrack = other.tracks[static_cast<std::size_t>(track.partner)];
+    const Indices& partner = other.clusters[static_cast<std::size_t>(track.partner)];
+    const SweptPoints arrived =
+        sweptPoints(*other.frame.judged, partner, membersEvidence(partner, otherSweptEvidenceOf),
+                    carriedWith(other, static_cast<std::size_t>(track.partner), partner,
+                                partnerTrack.motion.translation, params),
+                    partnerTrack.motion.translation, tolerance, *fs.judged, *fs.restIndex);
+    e.arrival_observed = arrived.observed;
+    e.arrival_vacated = arrived.vacated;
+  }
+  // The smallest measurable shift: the sample spacing at the cluster's range (for a slice one or
+  // two scan lines tall, whose place on the object changes with the viewpoint, the line
+  // spacing), the registration noise of the scene, and twice the background's own shift (a
+  // registration may miss it, on an object sliding along itself).
+  const auto sensor = static_cast<std::size_t>(fs.judgedSensors.dominant(c.indices));
+  const ScanResolution& resolution = fs.resolution[sensor];
+  const Eigen::Vector3f d = c.centroid - fs.judgedSensors.origins[sensor];
+  const double range = d.norm();
+  const double lineSpacing = resolution.lineSpacingAt(d);
+  const double sampleSpacing =
+      std::max(range * resolution.azimuth_rad, c.max.z() - c.min.z() < 2 * lineSpacing ? lineSpacing : 0.0);
+  const double noise = std::max(params.decision.motion.noise_factor * background.spread,
+                                2 * static_cast<double>(background.shift.norm()));
+  e.min_shift = std::max(noise, sampleSpacing);
+  e.min_shift_along = std::max(noise, range * resolution.azimuth_rad);
+  return e;
+}
+
+// The share of `members` within `distance` of a point of `target` once moved by `shift`.
+double alignedShare(const Cloud& cloud, const Indices& members, const PointIndex& target,
+                    const Eigen::Vector3f& shift, float distance) {
+  int aligned = 0;
+  for (int i : members)
+    aligned +=
+        target.nearestWithin(cloud[static_cast<std::size_t>(i)].getVector3fMap() + shift, distance).index >=
+        0;
+  return members.empty() ? 0.0 : static_cast<double>(aligned) / static_cast<double>(members.size());
+}
+
+// For each cluster of `fs`, the parts (of fs.parts) it holds.
+std::vector<std::vector<std::size_t>> partsOfClusters(const FrameStages& fs, std::size_t points) {
+  std::vector<std::vector<std::size_t>> partsOf(fs.clusters.size());
+  if (fs.parts.empty()) return partsOf;
+  std::vector<int> clusterOf(points, -1);
+  for (std::size_t k = 0; k < fs.clusters.size(); ++k)
+    for (int i : fs.clusters[k]) clusterOf[static_cast<std::size_t>(i)] = static_cast<int>(k);
+  // Parts refine clusters: a part lies in one cluster or, cut below cluster.min_size, in none.
+  for (std::size_t p = 0; p < fs.parts.size(); ++p) {
+    const int k = clusterOf[static_cast<std::size_t>(fs.parts[p].front())];
+    if (k >= 0) partsOf[static_cast<std::size_t>(k)].push_back(p);
+  }
+  return partsOf;
+}
+
+// The points of a split cluster that no part holds (pieces below cluster.min_size) go with the
+// part whose centroid is nearest, after the parts were judged: each part's reason says how many.
+void addFragments(std::vector<JudgedCluster>& parts, const Indices& whole, const Cloud& cloud) {
+  std::vector<char> inPart(cloud.size(), 0);
+  for (const auto& j : parts)
+    for (int i : j.cluster.indices) inPart[static_cast<std::size_t>(i)] = 1;
+  std::vector<std::size_t> added(parts.size(), 0);
+  for (int i : whole) {
+    if (inPart[static_cast<std::size_t>(i)]) continue;
+    const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+    auto nearest =
+        std::min_element(parts.begin(), parts.end(), [&](const JudgedCluster& x, const JudgedCluster& y) {
+          return (x.cluster.centroid - p).squaredNorm() < (y.cluster.centroid - p).squaredNorm();
+        });
+    nearest->cluster.indices.push_back(i);
+    ++added[static_cast<std::size_t>(nearest - parts.begin())];
+  }
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    if (added[k] > 0)
+      parts[k].cluster.reason +=
+          "; judged on its " + std::to_string(parts[k].cluster.indices.size() - added[k]) +
+          " points, then joined by " + std::to_string(added[k]) + " of pieces below cluster.min_size";
+}
+
+// The judging of one frame's clusters (f: 0 for A, 1 for B) against the other frame's.
+class FrameJudge {
+ public:
+  FrameJudge(int f, const JudgingInputs& in)
+      : f_(f),
+        in_(in),
+        params_(in.params),
+        self_(in.frames[static_cast<std::size_t>(f)]),
+        other_(in.frames[static_cast<std::size_t>(1 - f)]),
+        tolerance_(static_cast<float>(in.params.change.visibility.match_tolerance)) {
+    // The other frame's cluster of each of its points (-1: none), for what a split part stays by.
+    otherClusterOf_.assign(other_.cloud->size(), -1);
+    for (std::size_t c = 0; c < other_.clusters.size(); ++c)
+      for (int i : other_.clusters[c]) otherClusterOf_[static_cast<std::size_t>(i)] = static_cast<int>(c);
+  }
+
+  std::vector<JudgedCluster> judgeAll() const {
+    std::vector<JudgedCluster> judged;
+    const ClusterSet whole{self_, self_.clusters, self_.tracks},
+        otherWhole{other_, other_.clusters, other_.tracks};
+    const ClusterSet parts{self_, self_.parts, self_.partTracks},
+        otherParts{other_, other_.parts, other_.partTracks};
+    const auto partsOf = partsOfClusters(self_, self_.cloud->size());
+    for (std::size_t k = 0; k < self_.clusters.size(); ++k) {
+      JudgedCluster all = judge(whole, otherWhole, k);
+      std::vector<JudgedCluster> split;
+      if (params_.change.visibility.enabled && partsOf[k].size() >= 2)
+        for (std::size_t part : partsOf[k]) split.push_back(judge(parts, otherParts, part));
+      // Cut where its parts clearly disagree: a mover touching a wall, a hedge or a parked car.
+      // A part is cut out as a mover only when it is seen moving (see seenMoving); another stays
+      // behind as static when larger than a vehicle, or when its own registration found no
+      // motion and the mover's motion, one the decision gave weight, does not carry it: the
+      // rest of a vehicle slides along itself with it (a truck's side, seen apart, looks still).
+      const bool cut = std::any_of(split.begin(), split.end(), [&](const JudgedCluster& mover) {
+        return seenMoving(mover.cluster) &&
+               std::any_of(split.begin(), split.end(),
+                           [&](const JudgedCluster& j) { return staysBehind(j, mover); });
+      });
+      if (!cut) {
+        std::vector<JudgedCluster> byMotion = splitByMotion(whole, otherWhole, k, all);
+        if (byMotion.empty()) byMotion = splitByVacated(whole, otherWhole, k, all);
+        if (byMotion.empty()) {
+          judged.push_back(std::move(all));
+        } else {
+          for (JudgedCluster& j : byMotion) judged.push_back(std::move(j));
+        }
+        continue;
+      }
+      addFragments(split, all.cluster.indices, *self_.judged);
+      char why[160];
+      std::snprintf(why, sizeof why, "split from a cluster of %zu points whose parts %.2f m apart disagree: ",
+                    all.cluster.indices.size(), params_.cluster.split_tolerance);
+      for (JudgedCluster& j : split) {
+        j.cluster.reason = why + j.cluster.reason;
+        judged.push_back(std::move(j));
+      }
+    }
+    return judged;
+  }
+
+ private:
+  // Cluster k of `self` decided (or its points `members`, tracked by `part`).
+  JudgedCluster judge(const ClusterSet& self, const ClusterSet& other, std::size_t k,
+                      const Indices* members = nullptr, const PartTrack* part = nullptr) const {
+    JudgedCluster j;
+    Cluster& c = j.cluster;
+    const auto& evidenceOf = in_.evidence[static_cast<std::size_t>(f_)];
+    c.indices = members ? *members : self.clusters[k];
+    describePoints(c, *self.frame.judged, evidenceOf);
+    c.range = (c.centroid - in_.frames[0].origin).norm();
+    const ClusterEvidence e = gatherEvidence(
+        c, self, other, f_ == 0, k, in_.sweptEvidence[static_cast<std::size_t>(f_)],
+        in_.sweptEvidence[static_cast<std::size_t>(1 - f_)], in_.background, in_.gap, params_, part);
+    if (e.tracked) {
+      const int partner = part ? part->partner : self.tracks[k].partner;
+      const ClusterMotion& motion = part ? part->forward : self.tracks[k].motion;
+      j.partnerPoint = other.clusters[static_cast<std::size_t>(partner)].front();
+      j.translation = motion.translation;
+      c.displacement = f_ == 0 ? motion.translation : Eigen::Vector3f(-motion.translation);
+      c.displacement.head<2>() -= in_.background.shift;
+      c.aligned_share = motion.inlier_share;
+    }
+    ClusterDecision decision = decideCluster(e, params_.decision);
+    c.speed = decision.speed;
+    if (e.tracked) {
+      const MotionParams& m = params_.decision.motion;
+      c.motion = c.speed < m.stationary_speed ? MotionClass::Stationary
+                 : c.speed < m.fast_speed     ? MotionClass::SlowMoving
+                                              : MotionClass::FastMoving;
+    }
+    c.dynamic = decision.dynamic;
+    c.ambiguous = decision.ambiguous;
+    c.score = decision.score;
+    c.cues = std::move(decision.cues);
+    c.rule = std::move(decision.rule);
+    c.reason = std::move(decision.reason);
+    return j;
+  }
+
+  // Cluster k judged in two parts: `carried` registered onto its partner from `start` and back,
+  // `stays` in place onto the other frame's cluster `staysBy` (-1: by no cluster's points). The
+  // split stands when the carried part is seen moving and the rest is not (both moved: one
+  // object, its parts seen differently); both reasons then start with `why`, both rules with
+  // `rule`.
+  std::vector<JudgedCluster> judgeSplit(const ClusterSet& self, const ClusterSet& other, std::size_t k,
+                                        Indices carried, Indices stays, const Eigen::Vector3f& start,
+                                        int staysBy, const std::string& why, const std::string& rule) const {
+    std::sort(carried.begin(), carried.end());
+    std::sort(stays.begin(), stays.end());
+    const ClusterTrack& track = self.tracks[k];
+    const Cloud& cloud = *self.frame.judged;
+    const Cloud& otherCloud = *other.frame.judged;
+    const Indices& partnerMembers = other.clusters[static_cast<std::size_t>(track.partner)];
+    const ClusteredFrame selfFrame{cloud, self.clusters, self.frame.judgedSensors, self.frame.resolution};
+    const ClusteredFrame otherFrame{otherCloud, other.clusters, other.frame.judgedSensors,
+                                    other.frame.resolution};
+    const TrackingParams& t = params_.change.tracking;
+    PartTrack moving;
+    moving.partner = track.partner;
+    moving.forward = registerClusterFrom(selfFrame, carried, otherCloud, partnerMembers, start, t);
+    moving.back =
+        registerClusterFrom(otherFrame, partnerMembers, cloud, carried, -moving.forward.translation, t);
+    JudgedCluster mover = judge(self, other, k, &carried, &moving);
+    if (!seenMoving(mover.cluster)) return {};
+    PartTrack inPlace;
+    inPlace.partner = staysBy;
+    if (staysBy >= 0) {
+      const Indices& by = other.clusters[static_cast<std::size_t>(staysBy)];
+      inPlace.forward = registerClusterFrom(selfFrame, stays, otherCloud, by, Eigen::Vector3f::Zero(), t);
+      inPlace.back = registerClusterFrom(otherFrame, by, cloud, stays, -inPlace.forward.translation, t);
+    }
+    JudgedCluster rest = judge(self, other, k, &stays, &inPlace);
+    if (rest.cluster.dynamic) return {};
+    for (JudgedCluster* j : {&mover, &rest}) {
+      j->cluster.rule = rule + ", " + j->cluster.rule;
+      j->cluster.reason = why + j->cluster.reason;
+    }
+    return {std::move(mover), std::move(rest)};
+  }
+
+  // A kept cluster whose registration carries part of it onto its partner while the rest stays
+  // by points of the other frame where it is: a mover touching a parked car or a wall in this
+  // frame, beside which its partner holds something else, or holds the same parked car (merged
+  // with the mover in both frames). A point as near the partner carried as a point of the other
+  // frame unmoved (a mover sliding along itself) goes with the carried part. Each part is
+  // registered on its own, the carried one onto the partner and back, the rest in place onto the
+  // cluster holding the points it stays by; where the carried part is then seen moving and the
+  // rest is not, the cluster is split in two.
+  std::vector<JudgedCluster> splitByMotion(const ClusterSet& self, const ClusterSet& other, std::size_t k,
+                                           const JudgedCluster& all) const {
+    const ClusterTrack& track = self.tracks[k];
+    if (!params_.change.visibility.enabled || all.cluster.dynamic || track.partner < 0 ||
+        track.motion.translation.head<2>().norm() <= tolerance_)
+      return {};
+    const Cloud& cloud = *self.frame.judged;
+    const Cloud& otherCloud = *other.frame.judged;
+    const Indices& members = self.clusters[k];
+    const Indices& partnerMembers = other.clusters[static_cast<std::size_t>(track.partner)];
+    const PointIndex partner(otherCloud, partnerMembers);
+    // What stays is looked for among all the other frame's non-ground points (its rest index).
+    const PointIndex& besides = *other.frame.restIndex;
+    // Each point with the hypothesis that puts it nearer a point of the other frame.
+    Indices carried, stays, neither;
+    std::map<int, int> byCluster;  // points of `stays` by the other frame's cluster they stay by
+    for (int i : members) {
+      const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+      const PointIndex::Neighbour moved = partner.nearestWithin(p + track.motion.translation, tolerance_);
+      const PointIndex::Neighbour still = besides.nearestWithin(p, tolerance_);
+      if (moved.index >= 0 && (still.index < 0 || moved.distance2 <= still.distance2)) {
+        carried.push_back(i);
+      } else if (still.index >= 0) {
+        stays.push_back(i);
+        ++byCluster[otherClusterOf_[static_cast<std::size_t>(still.index)]];
+      } else {
+        neither.push_back(i);
+      }
+    }
+    // Each part is judged by its own registration: as large as tracking takes.
+    const auto minPoints = static_cast<std::size_t>(params_.change.tracking.min_points);
+    if (carried.size() < minPoints || stays.size() < minPoints) return {};
+    // What neither explains goes with the nearer part.
+    {
+      const PointIndex carriedIndex(cloud, carried), staysIndex(cloud, stays);
+      for (int i : neither) {
+        const Eigen::Vector3f p = cloud[static_cast<std::size_t>(i)].getVector3fMap();
+        const float toCarried = carriedIndex.nearestWithin(p, INFINITY).distance2;
+        const float toStays = staysIndex.nearestWithin(p, INFINITY).distance2;
+        (toCarried <= toStays ? carried : stays).push_back(i);
+      }
+    }
+    const int staysBy =
+        std::max_element(byCluster.begin(), byCluster.end(), [](const auto& x, const auto& y) {
+          return x.second < y.second;
+        })->first;
+    char why[240];
+    std::snprintf(
+        why, sizeof why,
+        "split from a cluster of %zu points: %zu its registration carries onto its partner, %zu stay "
+        "by points of the other frame where they are; ",
+        members.size(), carried.size(), stays.size());
+    return judgeSplit(self, other, k, std::move(carried), std::move(stays), track.motion.translation, staysBy,
+                      why, "split by motion");
+  }
+
+  // A kept cluster that its registration holds in place, while the other frame saw through part
+  // of it: a mover touching something larger (a cyclist riding 0.16 m from a parked truck), the
+  // whole registered as the larger one. Cut at 1.5 sample spacings of its sensor at its range
+  // (the pieces of one surface stay whole, as joinAcrossScanLines joins lines), the pieces
+  // holding tracking.min_points of those vacated places, or mostly vacated (the small pieces of
+  // the mover that the cut leaves), are registered on their own onto its partner from no shift,
+  // the rest in place; where the pieces are then seen moving and the rest is not, the cluster
+  // is split in two, whichever part is larger. A sensor whose spacing there is not below
+  // cluster.tolerance cuts nothing the clustering did not.
+  std::vector<JudgedCluster> splitByVacated(const ClusterSet& self, const ClusterSet& other, std::size_t k,
+                                            const JudgedCluster& all) const {
+    const ClusterTrack& track = self.tracks[k];
+    if (!params_.change.visibility.enabled || all.cluster.dynamic || track.partner < 0 ||
+        track.motion.translation.head<2>().norm() > tolerance_)
+      return {};
+    const auto minPoints = static_cast<std::size_t>(params_.change.tracking.min_points);
+    const Indices& members = self.clusters[k];
+    const auto& evidenceOf = in_.evidence[static_cast<std::size_t>(f_)];
+    std::size_t vacatedCount = 0;
+    for (int i : members) vacatedCount += evidenceOf[static_cast<std::size_t>(i)] == Evidence::Vacated;
+    if (vacatedCount < minPoints || members.size() < 2 * minPoints) return {};
+    const Cloud& cloud = *self.frame.judged;
+    const auto sensor = static_cast<std::size_t>(self.frame.judgedSensors.dominant(members));
+    const Eigen::Vector3f d = all.cluster.centroid - self.frame.judgedSensors.origins[sensor];
+    const ScanResolution& r = self.frame.resolution[sensor];
+    ClusterParams fine = params_.cluster;
+    fine.tolerance = 1.5 * std::max(r.lineSpacingAt(d), d.norm() * r.azimuth_rad);
+    if (params_.cluster.split_tolerance <= 0 || fine.tolerance >= params_.cluster.tolerance) return {};
+    fine.min_size = 1;
+    fine.max_size = static_cast<int>(members.size());
+    Indices carried, stays;
+    for (Indices& piece : extractClustersFast(cloud, members, fine)) {
+      std::size_t v = 0;
+      for (int i : piece) v += evidenceOf[static_cast<std::size_t>(i)] == Evidence::Vacated;
+      Indices& into = v >= minPoints || 2 * v > piece.size() ? carried : stays;
+      into.insert(into.end(), piece.begin(), piece.end());
+    }
+    if (carried.size() < minPoints || stays.size() < minPoints) return {};
+    char why[240];
+    std::snprintf(
+        why, sizeof why,
+        "split from a cluster of %zu points held in place: %zu of its points %.2f m apart the other "
+        "frame saw through in part, %zu the rest; ",
+        members.size(), carried.size(), fine.tolerance, stays.size());
+    return judgeSplit(self, other, k, std::move(carried), std::move(stays), Eigen::Vector3f::Zero(),
+                      track.partner, why, "split by vacated places");
+  }
+
+  // Whether part `j` of a cluster stays behind the motion of its part `mover` (see judgeAll).
+  bool staysBehind(const JudgedCluster& j, const JudgedCluster& mover) const {
+    if (j.cluster.dynamic || j.cluster.ambiguous || -j.cluster.score < params_.decision.ambiguity)
+      return false;
+    if ((j.cluster.max - j.cluster.min).head<2>().maxCoeff() > params_.change.tracking.max_extent)
+      return true;
+    const Cue* motion = findCue(j.cluster, "motion");
+    if (!motion || motion->vote >= 0) return false;
+    // A motion the decision gave no weight (a slice registered onto another object) says
+    // nothing of what it would carry.
+    const Cue* moverMotion = findCue(mover.cluster, "motion");
+    if (!moverMotion || !(moverMotion->weight > 0)) return false;
+    const double still = alignedShare(*self_.judged, j.cluster.indices, *other_.restIndex,
+                                      Eigen::Vector3f::Zero(), tolerance_);
+    const double carried =
+        alignedShare(*self_.judged, j.cluster.indices, *other_.restIndex, mover.translation, tolerance_);
+    return still - carried >= params_.change.tracking.min_gain;
+  }
+
+  int f_;
+  const JudgingInputs& in_;
+  const PipelineParams& params_;
+  const FrameStages& self_;
+  const FrameStages& other_;
+  float tolerance_;  // m, change.visibility.match_tolerance
+  std::vector<int> otherClusterOf_;
+};
+
+}  // namespace
+
+std::vector<JudgedCluster> judgeClusters(int f, const JudgingInputs& in) {
+  return FrameJudge(f, in).judgeAll();
+}
+
+}  // namespace dor
