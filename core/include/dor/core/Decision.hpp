@@ -32,7 +32,7 @@ struct ClusterEvidence {
 
   double gap = 0.1;  // s between the frames
   // m, the smallest shift measurable here: the sampling at the cluster's range, the registration
-  // noise of the scene, the background's apparent shift (see Pipeline.cpp).
+  // noise of the scene, the background's apparent shift (see gatherEvidence in ClusterJudging.cpp).
   double min_shift = 0;
   // m, the same along a face, without the line spacing: a slice's place on the object moves
   // across the face with the viewpoint, not along it. 0: min_shift.
