@@ -182,6 +182,25 @@ void addFragments(std::vector<JudgedCluster>& parts, const Indices& whole, const
           " points, then joined by " + std::to_string(added[k]) + " of pieces below cluster.min_size";
 }
 
+// The spacing of the scan lines on a cluster at `centroid`: its sensors' lines interleave on it,
+// so that of the sensors measuring `minPoints` of its points or more together, one over the sum
+// of their line densities there (a single sensor's own spacing; the dominant sensor's when none
+// measured that many).
+double rigLineSpacing(const FrameStages& fs, const Indices& members, const Eigen::Vector3f& centroid,
+                      std::size_t minPoints) {
+  const FrameSensors& sensors = fs.judgedSensors;
+  const auto dominant = static_cast<std::size_t>(sensors.dominant(members));
+  const auto spacingOf = [&](std::size_t sensor) {
+    return fs.resolution[sensor].lineSpacingAt(centroid - sensors.origins[sensor]);
+  };
+  if (sensors.count() == 1) return spacingOf(dominant);
+  const std::vector<Indices> bySensor = sensors.split(members);
+  double density = 0;  // lines per metre
+  for (std::size_t sensor = 0; sensor < bySensor.size(); ++sensor)
+    if (bySensor[sensor].size() >= minPoints) density += 1 / spacingOf(sensor);
+  return density > 0 ? 1 / density : spacingOf(dominant);
+}
+
 // The judging of one frame's clusters (f: 0 for A, 1 for B) against the other frame's.
 class FrameJudge {
  public:
@@ -388,13 +407,14 @@ class FrameJudge {
 
   // A kept cluster that its registration holds in place, while the other frame saw through part
   // of it: a mover touching something larger (a cyclist riding 0.16 m from a parked truck), the
-  // whole registered as the larger one. Cut at 1.5 sample spacings of its sensor at its range
-  // (the pieces of one surface stay whole, as joinAcrossScanLines joins lines), the pieces
-  // holding tracking.min_points of those vacated places, or mostly vacated (the small pieces of
-  // the mover that the cut leaves), are registered on their own onto its partner from no shift,
-  // the rest in place; where the pieces are then seen moving and the rest is not, the cluster
-  // is split in two, whichever part is larger. A sensor whose spacing there is not below
-  // cluster.tolerance cuts nothing the clustering did not.
+  // whole registered as the larger one. Cut at 1.5 sample spacings at its range (a rig's lines
+  // taken together, see rigLineSpacing; the pieces of one surface stay whole, as
+  // joinAcrossScanLines joins lines), the pieces holding tracking.min_points of those vacated
+  // places, or mostly vacated (the small pieces of the mover that the cut leaves), are
+  // registered on their own onto its partner from no shift, the rest in place; where the pieces
+  // are then seen moving and the rest is not, the cluster is split in two, whichever part is
+  // larger. A sensor whose spacing there is not below cluster.tolerance cuts nothing the
+  // clustering did not.
   std::vector<JudgedCluster> splitByVacated(const ClusterSet& self, const ClusterSet& other, std::size_t k,
                                             const JudgedCluster& all) const {
     const ClusterTrack& track = self.tracks[k];
@@ -412,7 +432,8 @@ class FrameJudge {
     const Eigen::Vector3f d = all.cluster.centroid - self.frame.judgedSensors.origins[sensor];
     const ScanResolution& r = self.frame.resolution[sensor];
     ClusterParams fine = params_.cluster;
-    fine.tolerance = 1.5 * std::max(r.lineSpacingAt(d), d.norm() * r.azimuth_rad);
+    const double lineSpacing = rigLineSpacing(self.frame, members, all.cluster.centroid, minPoints);
+    fine.tolerance = 1.5 * std::max(lineSpacing, d.norm() * r.azimuth_rad);
     if (params_.cluster.split_tolerance <= 0 || fine.tolerance >= params_.cluster.tolerance) return {};
     fine.min_size = 1;
     fine.max_size = static_cast<int>(members.size());

@@ -324,11 +324,16 @@ TEST(GeneratedScenes, AMoverTouchingALargerStillObjectIsCutOutWhereTheOtherFrame
   expectCutOutWhereTheOtherFrameSawThroughIt("hdl-64e", "ego-fast", 2, 0.1, "cyclist", "parked-truck-1", 0.4);
 }
 
-TEST(GeneratedScenes, AMoverIsCutOutWhereTheSensorsSpacingIsAboveTheSplitTolerance) {
-  // A cyclist beside a parked car 10 m from the dual rig, whose 1.5 line spacings there are 0.21 m:
-  // none of it removed in A when cut only below the split tolerance, 83 % now.
+TEST(GeneratedScenes, AMoverIsCutOutAtTheSpacingOfARigsLinesTogether) {
+  // A cyclist beside a parked car 10 m from the dual rig: none of it removed in A when cut only
+  // at the split tolerance, 86 % at 1.5 line spacings of one sensor (0.21 m), 92 % at those of
+  // both sensors' lines, which interleave on it (0.11 m).
   expectCutOutWhereTheOtherFrameSawThroughIt("vlp-32c-dual", "cyclists", 1, 0.5, "cyclist-ahead",
-                                             "parked-car-14", 0.6);
+                                             "parked-car-14", 0.9);
+  // A car squeezing 0.1-0.3 m past a parked car 12 m out: one sensor's 0.22 m cut kept the two in
+  // one piece, and none of the car was removed in A.
+  expectCutOutWhereTheOtherFrameSawThroughIt("vlp-32c-dual", "parked-beside-movers", 5, 0.3, "car-squeezing",
+                                             "parked-right-2", 0.75);
 }
 
 TEST(GeneratedScenes, AMoverCutOutOfAHeldClusterTakesItsSmallMostlyVacatedPieces) {
