@@ -148,7 +148,7 @@ void walkTfMessage(SerializedMessage& m) {
 // The message as `Message`, once its type's checksum and its layout are checked; `where` names it.
 template <class Message>
 boost::shared_ptr<Message> readChecked(const rosbag::MessageInstance& m, void (*walk)(SerializedMessage&),
-                                       const std::string& where = {}) {
+                                       const std::string& where) {
   const std::string type = ros::message_traits::datatype<Message>();
   try {
     if (!m.isType<Message>())
@@ -158,7 +158,6 @@ boost::shared_ptr<Message> readChecked(const rosbag::MessageInstance& m, void (*
     walk(bytes);
     return bytes.deserialize<Message>();
   } catch (const std::exception& e) {
-    if (where.empty()) throw;
     throw std::runtime_error(where + ": cannot read (" + e.what() + ")");
   }
 }
@@ -227,11 +226,7 @@ class BagScans final : public ScanSequence {
       throw std::runtime_error(file_ + ": " + topic_ + " has " + std::to_string(messages_.size()) +
                                " scans, no scan " + std::to_string(i));
     const std::lock_guard lock(mutex_);  // one reader at a time: rosbag::Bag is not thread-safe
-    try {
-      return readChecked<sensor_msgs::PointCloud2>(messages_[i], walkPointCloud2);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(where(i) + ": cannot read (" + e.what() + ")");
-    }
+    return readChecked<sensor_msgs::PointCloud2>(messages_[i], walkPointCloud2, where(i));
   }
 
   // Stamps and frame ids are read with the scan and kept, so that poses cost no second read.
