@@ -132,17 +132,6 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   return e;
 }
 
-// The share of `members` within `distance` of a point of `target` once moved by `shift`.
-double alignedShare(const Cloud& cloud, const Indices& members, const PointIndex& target,
-                    const Eigen::Vector3f& shift, float distance) {
-  int aligned = 0;
-  for (int i : members)
-    aligned +=
-        target.nearestWithin(cloud[static_cast<std::size_t>(i)].getVector3fMap() + shift, distance).index >=
-        0;
-  return members.empty() ? 0.0 : static_cast<double>(aligned) / static_cast<double>(members.size());
-}
-
 // For each cluster of `fs`, the parts (of fs.parts) it holds.
 std::vector<std::vector<std::size_t>> partsOfClusters(const FrameStages& fs, std::size_t points) {
   std::vector<std::vector<std::size_t>> partsOf(fs.clusters.size());

@@ -130,22 +130,49 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
     Cluster& c = clusters[k];
     if (c.dynamic) continue;
     for (std::size_t owner : owners) {
-      if (clusters[owner].indices.size() <= c.indices.size()) continue;
+      const Cluster& o = clusters[owner];
       const bool hidden =
           std::all_of(c.indices.begin(), c.indices.end(), [&](int i) { return inShadow(owner, i); });
       if (!hidden) continue;
-      // Registered in place itself: an object of its own behind the removed one (a parked car
-      // behind a passing truck), not a part of it, which would have moved with it.
-      if (heldInPlace(c, fs)) {
-        c.reason += "; in the shadow of removed cluster " + std::to_string(clusters[owner].id) +
-                    " but not part of it: its own registration holds it in place";
-        break;
+      // Registered in place itself, it is an object of its own behind the removed one (a parked
+      // car behind a passing truck), and one as large as the removed one may be; either is a part
+      // of it when the removed one's motion, one the decision weighed, carries it onto the other
+      // frame's points better than staying put does.
+      const bool held = heldInPlace(c, fs);
+      const bool asLarge = c.indices.size() >= o.indices.size();
+      std::string carried;
+      if (held || asLarge) {
+        const Cue* motion = findCue(o, "motion");
+        if (!motion || !(motion->weight > 0)) {
+          if (!held) continue;  // too large to be a part of it; another may take it
+          c.reason += "; in the shadow of removed cluster " + std::to_string(o.id) +
+                      " but not part of it: its own registration holds it in place";
+          break;
+        }
+        Eigen::Vector3f translation = o.displacement;  // onto the other frame, background included
+        translation.head<2>() += fs.background_shift;
+        if (o.frame == 1) translation = -translation;
+        const double still =
+            alignedShare(fs.cloud, c.indices, fs.other, Eigen::Vector3f::Zero(), fs.match_tolerance);
+        const double moved = alignedShare(fs.cloud, c.indices, fs.other, translation, fs.match_tolerance);
+        char shares[128];
+        std::snprintf(shares, sizeof shares,
+                      "%.0f%% of its points on the other frame's moved with it, %.0f%% in place", 100 * moved,
+                      100 * still);
+        if (moved - still < fs.min_gain) {
+          c.reason += "; in the shadow of removed cluster " + std::to_string(o.id) + " but not part of it: " +
+                      (held ? "its own registration holds it in place"
+                            : "as large as it and not carried by its motion") +
+                      " (" + shares + ")";
+          break;
+        }
+        carried = std::string(", carried by its motion (") + shares + ")";
       }
       c.dynamic = true;
       c.part_of = clusters[owner].id;
       c.rule = "in the shadow of a removed cluster";
       c.reason = "removed: in the shadow of removed cluster " + std::to_string(clusters[owner].id) +
-                 ", part of the same object (its own evidence: " + c.reason + ")";
+                 ", part of the same object" + carried + " (its own evidence: " + c.reason + ")";
       markDynamic(c, c.indices, out);
       break;
     }

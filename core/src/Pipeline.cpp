@@ -491,7 +491,9 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
         const FrameStages& fs = s.frames[static_cast<std::size_t>(f)];
         growDynamicClusters(
             result.clusters, f == 0 ? 0 : firstOfB, f == 0 ? firstOfB : result.clusters.size(),
-            {*fs.judged, fs.judgedSensors, fs.ground.ground, fs.judgedPlanes, fs.finite, fs.resolution},
+            {*fs.judged, fs.judgedSensors, fs.ground.ground, fs.judgedPlanes, fs.finite, fs.resolution,
+             *s.frames[static_cast<std::size_t>(1 - f)].restIndex, background.shift,
+             static_cast<float>(params.change.visibility.match_tolerance), params.change.tracking.min_gain},
             f == 0 ? result.a : result.b, static_cast<float>(params.cluster.tolerance),
             params.decision.growth);
       }

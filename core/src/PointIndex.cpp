@@ -117,4 +117,14 @@ PointIndex::Neighbour PointIndex::nearestWithin(const Eigen::Vector3f& p, float 
   return {points->ids[n], (points->xyz[n] - p).squaredNorm()};
 }
 
+double alignedShare(const Cloud& cloud, const Indices& members, const PointIndex& target,
+                    const Eigen::Vector3f& shift, float distance) {
+  int aligned = 0;
+  for (int i : members)
+    aligned +=
+        target.nearestWithin(cloud[static_cast<std::size_t>(i)].getVector3fMap() + shift, distance).index >=
+        0;
+  return members.empty() ? 0.0 : static_cast<double>(aligned) / static_cast<double>(members.size());
+}
+
 }  // namespace dor

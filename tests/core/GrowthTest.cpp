@@ -187,3 +187,85 @@ TEST(Growth, NothingIsCutWhereNoMoverSeenMovingWas) {
   EXPECT_EQ(loose.clusters.size(), 2u);
   for (std::uint8_t label : loose.a.labels) EXPECT_EQ(label, static_cast<std::uint8_t>(PointLabel::Static));
 }
+
+// A car driving away from the sensor at 11 m/s, seen as two faces 1.4 m apart: its rear bumper,
+// removed as moving (registered 1.1 m on, a motion the decision weighed), and its rear window
+// behind it, larger, registered in place onto whatever B holds there. B holds `windowInB`.
+struct BehindABumper {
+  Cloud a, b;
+  std::vector<Cluster> clusters;
+  FrameLabels labels;
+  Indices finite;
+  FrameSensors sensors;
+  std::vector<ScanResolution> resolution{ScanResolution{}};
+  explicit BehindABumper(float windowInB) {
+    Cluster bumper, window;
+    bumper.id = 0, window.id = 1;
+    for (float y = -0.8f; y <= 0.8f; y += 0.1f) {
+      for (float z = 0.2f; z <= 0.5f; z += 0.1f) {
+        bumper.indices.push_back(static_cast<int>(a.size()));
+        a.push_back(Point{10, y, z, 0});
+      }
+      for (float z = 0.6f; z <= 1.1f; z += 0.1f) {
+        window.indices.push_back(static_cast<int>(a.size()));
+        a.push_back(Point{11.4f, y, z, 0});
+        b.push_back(Point{windowInB, y, z, 0});
+      }
+    }
+    const std::vector<Evidence> occluded(a.size(), Evidence::Occluded);
+    for (Cluster* c : {&bumper, &window}) describePoints(*c, a, occluded);
+    bumper.dynamic = true;
+    bumper.displacement = {1.1f, 0, 0};
+    bumper.cues = {cue("vacated", 1, 1), cue("motion", 1, 0.96)};
+    bumper.reason = "removed: evidence +1.92";
+    window.cues = {cue("vacated", -1, 1), cue("motion", -1, 1)};
+    window.reason = "kept: evidence -2.00";
+    clusters = {bumper, window};
+    labels.labels.assign(a.size(), static_cast<std::uint8_t>(PointLabel::Static));
+    labels.cluster.assign(a.size(), -1);
+    for (int i : bumper.indices)
+      labels.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
+    for (std::size_t i = 0; i < a.size(); ++i) finite.push_back(static_cast<int>(i));
+  }
+  void grow() {
+    Indices all;
+    for (std::size_t i = 0; i < b.size(); ++i) all.push_back(static_cast<int>(i));
+    const PointIndex other(b, all);
+    const Indices ground;
+    const std::vector<Eigen::Vector4f> planes;
+    growDynamicClusters(
+        clusters, 0, clusters.size(),
+        {a, sensors, ground, planes, finite, resolution, other, Eigen::Vector2f::Zero(), 0.3f, 0.1}, labels,
+        0.5f, GrowthParams{});
+  }
+};
+
+TEST(Growth, APartHeldInPlaceInAMoversShadowGoesWithItWhereItsMotionCarriesThePart) {
+  BehindABumper carried(12.5f);  // B's window 1.1 m on: the bumper's motion carries it there
+  carried.grow();
+  const Cluster& window = carried.clusters[1];
+  EXPECT_TRUE(window.dynamic);
+  EXPECT_EQ(window.part_of, 0);
+  EXPECT_NE(window.reason.find("part of the same object, carried by its motion (100% of its points on the "
+                               "other frame's moved with it, 0% in place) (its own evidence: kept"),
+            std::string::npos)
+      << window.reason;
+  for (int i : window.indices)
+    EXPECT_EQ(carried.labels.labels[static_cast<std::size_t>(i)],
+              static_cast<std::uint8_t>(PointLabel::Dynamic));
+
+  BehindABumper stayed(11.4f);  // B holds it where A saw it: an object of its own behind the bumper
+  stayed.grow();
+  EXPECT_FALSE(stayed.clusters[1].dynamic);
+  EXPECT_NE(
+      stayed.clusters[1].reason.find("but not part of it: its own registration holds it in place (0% "
+                                     "of its points on the other frame's moved with it, 100% in place)"),
+      std::string::npos)
+      << stayed.clusters[1].reason;
+
+  BehindABumper unweighed(12.5f);  // the bumper's motion was given no weight: it carries nothing
+  unweighed.clusters[0].cues[1] = cue("motion", 1, 0);
+  unweighed.grow();
+  EXPECT_FALSE(unweighed.clusters[1].dynamic);
+  EXPECT_NE(unweighed.clusters[1].reason.find("its own registration holds it in place"), std::string::npos);
+}

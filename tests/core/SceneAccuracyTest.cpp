@@ -406,6 +406,32 @@ TEST(GeneratedScenes, AFollowersFacesAreEachTrackedOntoThemselves) {
   EXPECT_GT(removed, 0.95);  // 0.475 when faces could rise onto each other
 }
 
+// The same car 0.1 s on: it gains 1.1 m, as far as its windscreen is from the rear of its roof,
+// so the windscreen's cluster of A registers in place onto that rear piece of B. It lies in the
+// shadow of the removed bumper, as large as it, and the bumper's motion carries it onto B's
+// points where staying put does not.
+TEST(GeneratedScenes, APartInAMoversShadowIsCarriedByItsMotionThoughItsOwnHoldsItInPlace) {
+  const auto seq = sim::generateScenario("following", 2, sim::sensorProfile("vlp-32c-dual"), {0.0, 0.1});
+  const FramePair pair = firstPairOf(seq);
+  const auto result = runPipeline(pair, PipelineParams{});
+  const std::uint32_t follower = objectNamed(seq, "follower").instance;
+  int removed = 0, points = 0;
+  for (std::size_t i = 0; i < seq.frames[0].labels.size(); ++i) {
+    if (seq.frames[0].labels[i] >> 16 != follower) continue;
+    removed += result.a.labels[i] == static_cast<std::uint8_t>(PointLabel::Dynamic);
+    ++points;
+  }
+  ASSERT_GT(points, 500);
+  EXPECT_GT(static_cast<double>(removed) / points, 0.95);  // 0.475 when held in place
+  const auto carried = std::find_if(result.clusters.begin(), result.clusters.end(), [](const Cluster& c) {
+    return c.frame == 0 && c.reason.find("carried by its motion") != std::string::npos;
+  });
+  ASSERT_NE(carried, result.clusters.end());
+  EXPECT_TRUE(carried->dynamic);
+  EXPECT_EQ(carried->rule, "in the shadow of a removed cluster");
+  EXPECT_NE(carried->reason.find("tracked 0.0 m/s"), std::string::npos) << carried->reason;
+}
+
 TEST(GeneratedScenes, ClustersCarryEvidenceAndSpeed) {
   const Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1);
   int fast = 0, stationary = 0;

@@ -8,6 +8,7 @@
 #include "dor/core/Decision.hpp"
 #include "dor/core/Params.hpp"
 #include "dor/core/Pipeline.hpp"
+#include "dor/core/PointIndex.hpp"
 #include "dor/core/SensorRig.hpp"
 #include "dor/core/Stages.hpp"
 
@@ -23,14 +24,23 @@ struct GrowthFrame {
   const std::vector<Eigen::Vector4f>& planes;  // of the ground, in this cloud's coordinates
   const Indices& finite;
   const std::vector<ScanResolution>& resolution;  // per sensor
+  // The other frame's non-ground points, and what tells a part carried by a removed cluster's
+  // motion from an object held in place behind it (see growDynamicClusters).
+  const PointIndex& other;
+  Eigen::Vector2f background_shift;  // m, A to B (PipelineResult::background_shift)
+  float match_tolerance;             // m, change.visibility.match_tolerance
+  double min_gain;                   // change.tracking.min_gain
 };
 
 // A removed object goes whole. The kept clusters in its shadow as seen from the sensor go with
 // it (a car's roof set back from its rear face, a truck's underside: growth.shadow_depth and
 // shadow_above) unless their own registration holds them in place (a parked car behind a
-// passing truck; a slice of one or two scan lines cannot tell), then the ground points standing
-// growth.object_min_height above the plane in its footprint (wheels) and the noise points beside it (within
-// `tolerance`) or in its shadow. Works on clusters[first, last) of one frame; their labels in `out` follow.
+// passing truck; a slice of one or two scan lines cannot tell) and the removed cluster's motion
+// does not carry min_gain more of their points onto the other frame's than staying put does
+// (the cabin of a car whose rear piece in the other frame lies where its cabin was), then the ground points
+// standing growth.object_min_height above the plane in its footprint (wheels) and the noise points beside it
+// (within `tolerance`) or in its shadow. Works on clusters[first, last) of one frame; their labels in `out`
+// follow.
 void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std::size_t last,
                          const GrowthFrame& frame, FrameLabels& out, float tolerance,
                          const GrowthParams& params);

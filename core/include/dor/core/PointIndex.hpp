@@ -57,4 +57,8 @@ class PointIndex {
   mutable std::unique_ptr<Tree> uniqueTree_;
 };
 
+// The share of `members` of `cloud` within `distance` of a point of `target` once moved by `shift`.
+double alignedShare(const Cloud& cloud, const Indices& members, const PointIndex& target,
+                    const Eigen::Vector3f& shift, float distance);
+
 }  // namespace dor
