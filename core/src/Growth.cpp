@@ -169,9 +169,9 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
         carried = std::string(", carried by its motion (") + shares + ")";
       }
       c.dynamic = true;
-      c.part_of = clusters[owner].id;
+      c.part_of = o.id;
       c.rule = "in the shadow of a removed cluster";
-      c.reason = "removed: in the shadow of removed cluster " + std::to_string(clusters[owner].id) +
+      c.reason = "removed: in the shadow of removed cluster " + std::to_string(o.id) +
                  ", part of the same object" + carried + " (its own evidence: " + c.reason + ")";
       markDynamic(c, c.indices, out);
       break;

@@ -34,13 +34,13 @@ struct GrowthFrame {
 
 // A removed object goes whole. The kept clusters in its shadow as seen from the sensor go with
 // it (a car's roof set back from its rear face, a truck's underside: growth.shadow_depth and
-// shadow_above) unless their own registration holds them in place (a parked car behind a
-// passing truck; a slice of one or two scan lines cannot tell) and the removed cluster's motion
-// does not carry min_gain more of their points onto the other frame's than staying put does
-// (the cabin of a car whose rear piece in the other frame lies where its cabin was), then the ground points
-// standing growth.object_min_height above the plane in its footprint (wheels) and the noise points beside it
-// (within `tolerance`) or in its shadow. Works on clusters[first, last) of one frame; their labels in `out`
-// follow.
+// shadow_above), except those that their own registration holds in place (a parked car behind a
+// passing truck; a slice of one or two scan lines cannot tell) or as large as it: these go only
+// when its motion, one the decision weighed, carries min_gain more of their points onto the other
+// frame's than staying put does (a follower's windscreen registered in place onto the rear of its
+// roof in the other frame). Then the ground points standing growth.object_min_height above the
+// plane in its footprint (wheels) and the noise points beside it (within `tolerance`) or in its
+// shadow. Works on clusters[first, last) of one frame; their labels in `out` follow.
 void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std::size_t last,
                          const GrowthFrame& frame, FrameLabels& out, float tolerance,
                          const GrowthParams& params);
