@@ -129,25 +129,26 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
   for (std::size_t k = first; k < last; ++k) {
     Cluster& c = clusters[k];
     if (c.dynamic) continue;
+    // Registered in place itself, it is an object of its own behind a removed one (a parked car
+    // behind a passing truck), and one as large as a removed one may be; either is a part of it
+    // when its motion, one the decision weighed, carries it onto the other frame's points better
+    // than staying put does. The first removed cluster hiding it that takes it has it.
+    const bool held = heldInPlace(c, fs);
+    std::string refused;  // why the first removed cluster hiding it did not take it
     for (std::size_t owner : owners) {
       const Cluster& o = clusters[owner];
       const bool hidden =
           std::all_of(c.indices.begin(), c.indices.end(), [&](int i) { return inShadow(owner, i); });
       if (!hidden) continue;
-      // Registered in place itself, it is an object of its own behind the removed one (a parked
-      // car behind a passing truck), and one as large as the removed one may be; either is a part
-      // of it when the removed one's motion, one the decision weighed, carries it onto the other
-      // frame's points better than staying put does.
-      const bool held = heldInPlace(c, fs);
-      const bool asLarge = c.indices.size() >= o.indices.size();
+      const std::string notPart =
+          "; in the shadow of removed cluster " + std::to_string(o.id) +
+          " but not part of it: " + (held ? "its own registration holds it in place" : "as large as it");
       std::string carried;
-      if (held || asLarge) {
+      if (held || c.indices.size() >= o.indices.size()) {
         const Cue* motion = findCue(o, "motion");
         if (!motion || !(motion->weight > 0)) {
-          if (!held) continue;  // too large to be a part of it; another may take it
-          c.reason += "; in the shadow of removed cluster " + std::to_string(o.id) +
-                      " but not part of it: its own registration holds it in place";
-          break;
+          if (refused.empty()) refused = notPart;
+          continue;
         }
         Eigen::Vector3f translation = o.displacement;  // onto the other frame, background included
         translation.head<2>() += fs.background_shift;
@@ -160,11 +161,8 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
                       "%.0f%% of its points on the other frame's moved with it, %.0f%% in place", 100 * moved,
                       100 * still);
         if (moved - still < fs.min_gain) {
-          c.reason += "; in the shadow of removed cluster " + std::to_string(o.id) + " but not part of it: " +
-                      (held ? "its own registration holds it in place"
-                            : "as large as it and not carried by its motion") +
-                      " (" + shares + ")";
-          break;
+          if (refused.empty()) refused = notPart + ", and its motion does not carry it (" + shares + ")";
+          continue;
         }
         carried = std::string(", carried by its motion (") + shares + ")";
       }
@@ -176,6 +174,7 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
       markDynamic(c, c.indices, out);
       break;
     }
+    if (!c.dynamic) c.reason += refused;
   }
 
   const float minHeight = static_cast<float>(params.object_min_height);

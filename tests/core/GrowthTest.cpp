@@ -258,8 +258,9 @@ TEST(Growth, APartHeldInPlaceInAMoversShadowGoesWithItWhereItsMotionCarriesThePa
   stayed.grow();
   EXPECT_FALSE(stayed.clusters[1].dynamic);
   EXPECT_NE(
-      stayed.clusters[1].reason.find("but not part of it: its own registration holds it in place (0% "
-                                     "of its points on the other frame's moved with it, 100% in place)"),
+      stayed.clusters[1].reason.find("but not part of it: its own registration holds it in place, and its "
+                                     "motion does not carry it (0% of its points on the other frame's moved "
+                                     "with it, 100% in place)"),
       std::string::npos)
       << stayed.clusters[1].reason;
 
