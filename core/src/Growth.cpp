@@ -97,6 +97,14 @@ bool heldInPlace(const Cluster& c, const GrowthFrame& fs) {
   return motion && motion->score() < 0;
 }
 
+// Its registration's shift, from its own frame's time to the other's: the displacement, which
+// leaves out the background's shift, with it.
+Eigen::Vector3f registeredShift(const Cluster& c, const Eigen::Vector2f& backgroundShift) {
+  Eigen::Vector3f shift = c.displacement;
+  shift.head<2>() += backgroundShift;
+  return c.frame == 1 ? Eigen::Vector3f(-shift) : shift;
+}
+
 void markDynamic(Cluster& c, const Indices& points, FrameLabels& out) {
   for (int i : points) {
     out.labels[static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(PointLabel::Dynamic);
@@ -135,6 +143,7 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
     // than staying put does. The first removed cluster hiding it that takes it has it.
     const bool held = heldInPlace(c, fs);
     std::string refused;  // why the first removed cluster hiding it did not take it
+    double still = -1;    // share of its points on the other frame's in place, once asked
     for (std::size_t owner : owners) {
       const Cluster& o = clusters[owner];
       const bool hidden =
@@ -150,12 +159,10 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
           if (refused.empty()) refused = notPart;
           continue;
         }
-        Eigen::Vector3f translation = o.displacement;  // onto the other frame, background included
-        translation.head<2>() += fs.background_shift;
-        if (o.frame == 1) translation = -translation;
-        const double still =
-            alignedShare(fs.cloud, c.indices, fs.other, Eigen::Vector3f::Zero(), fs.match_tolerance);
-        const double moved = alignedShare(fs.cloud, c.indices, fs.other, translation, fs.match_tolerance);
+        if (still < 0)
+          still = alignedShare(fs.cloud, c.indices, fs.other, Eigen::Vector3f::Zero(), fs.match_tolerance);
+        const double moved = alignedShare(fs.cloud, c.indices, fs.other,
+                                          registeredShift(o, fs.background_shift), fs.match_tolerance);
         char shares[128];
         std::snprintf(shares, sizeof shares,
                       "%.0f%% of its points on the other frame's moved with it, %.0f%% in place", 100 * moved,
@@ -278,10 +285,7 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     if (match.dynamic) continue;
     const FootprintFrame& self = mover.frame == 0 ? frameA : frameB;
     const FootprintFrame& there = mover.frame == 0 ? frameB : frameA;
-    // Its registration's shift, from its own frame's time to the other's.
-    Eigen::Vector3f shift = mover.displacement;
-    shift.head<2>() += backgroundShift;
-    if (mover.frame == 1) shift = -shift;
+    const Eigen::Vector3f shift = registeredShift(mover, backgroundShift);
     const PointIndex mine(self.cloud, mover.indices);
     // Seeded where its points, carried, lie (each vacated point carried back onto them), grown
     // through the vacated points within `connect` of one another: a registration onto a cluster
