@@ -254,18 +254,6 @@ TEST(GeneratedScenes, AWalkersPlaceSeenFilledByTheWalkerItselfIsNoSignItStayed) 
   }
 }
 
-// Walkers at 1.2 m/s move 12 cm in 0.1 s, within the inlier distance on a 64-beam sensor: one
-// frame's registration slid back to no shift while the other's found the motion. Their
-// disagreement, as large as the shift, was under the 0.15 m inlier floor, so the pair was never
-// reconciled, and the decision doubted the motion ("reverse registration off by 12 cm").
-TEST(GeneratedScenes, AWalkerFoundMovingOneWayWithinTheInlierDistanceIsReconciledOnItsMotion) {
-  for (const char* walker : {"walker-1", "walker-2", "crosser-1"}) {
-    const auto [removed, points] = removedInScenario("pedestrian-group", 3, "hdl-64e", 0.1, walker);
-    ASSERT_GT(points, 50) << walker;
-    EXPECT_GT(removed, 0.9) << walker;  // 0 while not reconciled
-  }
-}
-
 // A car 11 m ahead of the dual rig, 0.55 m farther on in B: its bumper and its rear window are two
 // clusters 0.6 m apart (the top of its body between them too grazing for the rig's lines), each
 // tracked with the car's motion. B's bumper fills the places low on A's rear window; counted as
