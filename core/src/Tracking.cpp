@@ -287,13 +287,9 @@ void reconcileTracks(const ClusteredFrame& a, const ClusteredFrame& b, std::vect
   std::vector<std::size_t> disagreeing;  // clusters of A
   for (std::size_t k = 0; k < aTracks.size(); ++k) {
     if (!mutualPartner(aTracks, bTracks, k)) continue;
-    const Eigen::Vector3f& forward = aTracks[k].motion.translation;
-    const Eigen::Vector3f& backward =
-        bTracks[static_cast<std::size_t>(aTracks[k].partner)].motion.translation;
-    // Disagreeing by half the shift is where the decision starts to doubt the motion (a slow
-    // mover found one way only, both ways within the inlier distance).
-    const float shift = std::max(forward.norm(), backward.norm());
-    if ((forward + backward).norm() > std::min(t.min_inlier_distance, 0.5 * shift)) disagreeing.push_back(k);
+    const Eigen::Vector3f sum = aTracks[k].motion.translation +
+                                bTracks[static_cast<std::size_t>(aTracks[k].partner)].motion.translation;
+    if (sum.norm() > t.min_inlier_distance) disagreeing.push_back(k);
   }
   tbb::parallel_for(std::size_t{0}, disagreeing.size(), [&](std::size_t n) {
     const std::size_t k = disagreeing[n];

@@ -135,12 +135,10 @@ TEST(Tracking, APlaceFilledByAPartMovingWithTheClusterIsNoSignItStayed) {
   EXPECT_EQ(together.vacated, together.observed);
 }
 
-// A walker 20 m away, on in B by less than the inlier distance there (1.5 m/s over 0.2 s, with
-// lines 3 degrees apart, 1 m there; 1.2 m/s over 0.1 s with lines 0.4 degrees apart, under the
-// 0.15 m floor): no shift aligns it more than staying put does, only tighter. A's registration
-// slid back to no shift while B's found the motion; the two are reconciled on the motion, as one
-// registration would have kept it. A disagreement as large as the shift is reconciled even when
-// it is under the inlier distance: the decision doubts a motion from half the shift on.
+// A walker 20 m from a sensor whose lines are 3 degrees apart (1 m there), 30 cm on in B
+// (1.5 m/s over 0.2 s): within the inlier distance, so no shift aligns it more than staying put
+// does, only tighter. A's registration slid back to no shift while B's found the motion; the two
+// are reconciled on the motion, as one registration would have kept it (on no shift before).
 TEST(Tracking, ASlowMoverFoundOneWayIsReconciledOnItsMotion) {
   // A column 0.5 m wide and deep, 1.7 m tall, sampled every 5 cm on its four sides.
   auto addWalker = [](Cloud& cloud, float x) {
@@ -154,29 +152,26 @@ TEST(Tracking, ASlowMoverFoundOneWayIsReconciledOnItsMotion) {
         }
     return members;
   };
-  for (const auto [shift, lineDegrees] : {std::pair(0.3f, 3.0), std::pair(0.12f, 0.4)}) {
-    SCOPED_TRACE(shift);
-    Cloud a, b;
-    const std::vector<Indices> clustersA = {addWalker(a, 20.f)}, clustersB = {addWalker(b, 20.f + shift)};
-    const FrameSensors sensors;
-    std::vector<ScanResolution> resolutions(1);
-    resolutions[0].elevation_rad = lineDegrees * M_PI / 180;
-    const ClusteredFrame frameA{a, clustersA, sensors, resolutions},
-        frameB{b, clustersB, sensors, resolutions};
-    const ChangeParams params;
-    std::vector<ClusterTrack> tracksA(1), tracksB(1);
-    tracksA[0].partner = tracksB[0].partner = 0;
-    tracksA[0].centroid = Eigen::Vector3f(20.f, 0.f, -0.85f);
-    tracksB[0].centroid = Eigen::Vector3f(20.f + shift, 0.f, -0.85f);
-    tracksA[0].motion =
-        registerClusterFrom(frameA, clustersA[0], b, clustersB[0], Eigen::Vector3f::Zero(), params.tracking);
-    tracksA[0].motion.translation.setZero();  // slid back to no shift
-    tracksB[0].motion = registerClusterFrom(frameB, clustersB[0], a, clustersA[0],
-                                            Eigen::Vector3f(-shift, 0, 0), params.tracking);
-    ASSERT_NEAR(tracksB[0].motion.translation.x(), -shift, 0.02f);
+  constexpr float shift = 0.3f;
+  Cloud a, b;
+  const std::vector<Indices> clustersA = {addWalker(a, 20.f)}, clustersB = {addWalker(b, 20.f + shift)};
+  const FrameSensors sensors;
+  std::vector<ScanResolution> resolutions(1);
+  resolutions[0].elevation_rad = 3 * M_PI / 180;
+  const ClusteredFrame frameA{a, clustersA, sensors, resolutions}, frameB{b, clustersB, sensors, resolutions};
+  const ChangeParams params;
+  std::vector<ClusterTrack> tracksA(1), tracksB(1);
+  tracksA[0].partner = tracksB[0].partner = 0;
+  tracksA[0].centroid = Eigen::Vector3f(20.f, 0.f, -0.85f);
+  tracksB[0].centroid = Eigen::Vector3f(20.f + shift, 0.f, -0.85f);
+  tracksA[0].motion =
+      registerClusterFrom(frameA, clustersA[0], b, clustersB[0], Eigen::Vector3f::Zero(), params.tracking);
+  tracksA[0].motion.translation.setZero();  // slid back to no shift
+  tracksB[0].motion = registerClusterFrom(frameB, clustersB[0], a, clustersA[0],
+                                          Eigen::Vector3f(-shift, 0, 0), params.tracking);
+  ASSERT_NEAR(tracksB[0].motion.translation.x(), -shift, 0.02f);
 
-    reconcileTracks(frameA, frameB, tracksA, tracksB, params, /*mutualPairsHold=*/true);
-    EXPECT_NEAR(tracksA[0].motion.translation.x(), shift, 0.02f);
-    EXPECT_NEAR(tracksB[0].motion.translation.x(), -shift, 0.02f);
-  }
+  reconcileTracks(frameA, frameB, tracksA, tracksB, params, /*mutualPairsHold=*/true);
+  EXPECT_NEAR(tracksA[0].motion.translation.x(), shift, 0.02f);
+  EXPECT_NEAR(tracksB[0].motion.translation.x(), -shift, 0.02f);
 }

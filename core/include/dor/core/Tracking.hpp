@@ -79,9 +79,8 @@ std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const Cluste
 // in the other when the car's own pick is that truck too; the parts of clusters (faces a few
 // scan lines apart) that chose each other are mostly one face, which a larger part's better
 // alignment would take away. Then, for two clusters that chose each other but whose registrations disagree
-// by the inlier floor or half the larger shift (one slid back to no shift along a face, or a slow
-// mover's shift within the inlier distance, while the other found the motion), one rigid motion explains
-// both: each side's answer is refined on both clusters, and the one that aligns the larger share of the two
+// (one slid back to no shift along a face while the other found the motion), one rigid motion explains both:
+// each side's answer is refined on both clusters, and the one that aligns the larger share of the two
 // together, if it beats staying put as registerCluster's shifts must, is kept for both.
 void reconcileTracks(const ClusteredFrame& a, const ClusteredFrame& b, std::vector<ClusterTrack>& aTracks,
                      std::vector<ClusterTrack>& bTracks, const ChangeParams& params, bool mutualPairsHold);
