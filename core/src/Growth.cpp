@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <optional>
 #include <unordered_map>
 
@@ -289,15 +290,26 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     const PointIndex mine(self.cloud, mover.indices);
     // Seeded where its points, carried, lie (each vacated point carried back onto them), grown
     // through the vacated points within `connect` of one another: a registration onto a cluster
-    // holding more than the mover is off by a fraction.
-    Indices vacated;
-    for (int i : match.indices)
-      if (there.evidence[static_cast<std::size_t>(i)] == Evidence::Vacated) vacated.push_back(i);
+    // holding more than the mover is off by a fraction. Of the points the other frame could not
+    // see (a mover coming towards the sensor hides its own place), those it carries onto the
+    // mover are taken too when the decision weighed its motion: only a mutual, consistent
+    // registration speaks for points that nothing saw.
+    const Cue* motion = findCue(mover, "motion");
+    const bool weighed = motion && motion->weight > 0;
+    Indices vacated, hidden;
+    for (int i : match.indices) {
+      const Evidence e = there.evidence[static_cast<std::size_t>(i)];
+      if (e == Evidence::Vacated) vacated.push_back(i);
+      if (weighed && (e == Evidence::Occluded || e == Evidence::Unobserved)) hidden.push_back(i);
+    }
     const auto at = [&](int i) { return there.cloud[static_cast<std::size_t>(i)].getVector3fMap(); };
+    const auto carriedOntoMover = [&](int i) {
+      return mine.nearestWithin(at(i) - shift, distance).index >= 0;
+    };
     std::vector<char> taken(vacated.size(), 0);
     std::vector<std::size_t> front;
     for (std::size_t k = 0; k < vacated.size(); ++k)
-      if (mine.nearestWithin(at(vacated[k]) - shift, distance).index >= 0) taken[k] = 1, front.push_back(k);
+      if (carriedOntoMover(vacated[k])) taken[k] = 1, front.push_back(k);
     std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells;  // of `connect`, across the ground
     if (connect > 0)
       for (std::size_t k = 0; k < vacated.size(); ++k)
@@ -317,6 +329,9 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     Indices cut;
     for (std::size_t k = 0; k < vacated.size(); ++k)
       if (taken[k]) cut.push_back(vacated[k]);
+    const std::size_t seenThrough = cut.size();
+    std::copy_if(hidden.begin(), hidden.end(), std::back_inserter(cut), carriedOntoMover);
+    std::sort(cut.begin(), cut.end());
     if (cut.size() < minPoints || cut.size() == match.indices.size()) continue;
     Cluster part;
     part.id = static_cast<int>(clusters.size());
@@ -330,11 +345,12 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     part.motion = mover.motion;
     part.dynamic = true;
     part.rule = "the place a mover left";
-    char why[200];
+    char why[300];
     std::snprintf(why, sizeof why,
                   "removed: cut out of cluster %d, where cluster %d of the other frame, removed as moving "
-                  "(%.1f m/s), was at this frame's time: %zu points the other frame saw through",
-                  match.id, mover.id, mover.speed, cut.size());
+                  "(%.1f m/s), was at this frame's time: %zu points the other frame saw through, %zu it "
+                  "could not see that the mover's motion carries onto it",
+                  match.id, mover.id, mover.speed, seenThrough, cut.size() - seenThrough);
     part.reason = why;
     Cluster& rest = clusters[static_cast<std::size_t>(mover.match)];
     std::vector<char> isCut(there.evidence.size(), 0);

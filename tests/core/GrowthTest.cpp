@@ -188,6 +188,26 @@ TEST(Growth, NothingIsCutWhereNoMoverSeenMovingWas) {
   for (std::uint8_t label : loose.a.labels) EXPECT_EQ(label, static_cast<std::uint8_t>(PointLabel::Static));
 }
 
+// Coming towards the sensor, the cyclist of B hides its own place in A: B saw none of those
+// points empty. They are cut out all the same where the mover's motion carries them onto it,
+// when the decision gave that motion weight (mutual, consistent both ways); a registration
+// with none (onto what it chose alone) does not speak for points nobody saw.
+TEST(Growth, TheMoversPlaceItHidesItselfIsCutOutWhenItsMotionIsWeighed) {
+  PastATruck oncoming;
+  for (int i : oncoming.cyclist) oncoming.evidenceA[static_cast<std::size_t>(i)] = Evidence::Occluded;
+  oncoming.cut();
+  ASSERT_EQ(oncoming.clusters.size(), 3u);
+  EXPECT_EQ(oncoming.clusters[2].indices, oncoming.cyclist);
+  EXPECT_EQ(oncoming.clusters[0].indices, oncoming.truck);
+
+  PastATruck alone;
+  for (int i : alone.cyclist) alone.evidenceA[static_cast<std::size_t>(i)] = Evidence::Occluded;
+  alone.clusters[1].cues[1] = cue("motion", 1, 0);  // tracked, not weighed
+  alone.cut();
+  EXPECT_EQ(alone.clusters.size(), 2u);
+  for (std::uint8_t label : alone.a.labels) EXPECT_EQ(label, static_cast<std::uint8_t>(PointLabel::Static));
+}
+
 // A car driving away from the sensor at 11 m/s, seen as two faces 1.4 m apart: its rear bumper,
 // removed as moving (registered 1.1 m on, a motion the decision weighed), and its rear window
 // behind it, larger, registered in place onto whatever B holds there. B holds `windowInB`.

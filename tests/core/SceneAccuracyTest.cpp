@@ -282,12 +282,14 @@ TEST(GeneratedScenes, AParkedCarIsNotPairedWithTheCarPassingItForASlightlyBetter
 // separate the two. Cut at the sample spacing, the pieces holding places the other frame saw
 // through are the cyclist's; registered on their own, they are seen moving and are removed,
 // saying why, while the truck is kept.
-// A mover one cluster with a larger still object in both frames, the whole registered in place:
-// at least `minShare` of the mover's points in A are removed, cut out by the split by vacated
-// places, and of the still object's no more than a tenth of that (points along the seam).
-void expectCutOutWhereTheOtherFrameSawThroughIt(const std::string& sensor, const std::string& scenario,
-                                                std::uint32_t seed, double gap, const std::string& mover,
-                                                const std::string& still, double minShare) {
+// A mover one cluster in A with a still object: at least `minShare` of the mover's points in A
+// are removed, every cluster holding them cut out by `rule` and saying `said`, and of the still
+// object's no more than a tenth of that (points along the seam). By default, the whole registered
+// in place (one cluster in both frames), the cut is the split by vacated places.
+void expectCutOut(const std::string& sensor, const std::string& scenario, std::uint32_t seed, double gap,
+                  const std::string& mover, const std::string& still, double minShare,
+                  const std::string& rule = "split by vacated places",
+                  const std::string& said = "held in place") {
   const auto seq = sim::generateScenario(scenario, seed, sim::sensorProfile(sensor), {0.0, gap});
   const FramePair pair = firstPairOf(seq);
   const auto result = runPipeline(pair, PipelineParams{});
@@ -314,40 +316,45 @@ void expectCutOutWhereTheOtherFrameSawThroughIt(const std::string& sensor, const
   ASSERT_FALSE(cutOut.empty());
   for (int id : cutOut) {
     const auto& c = result.clusters[static_cast<std::size_t>(id)];
-    EXPECT_NE(c.reason.find("held in place"), std::string::npos) << c.reason;
-    EXPECT_NE(c.rule.find("split by vacated places"), std::string::npos) << c.rule;
+    EXPECT_NE(c.reason.find(said), std::string::npos) << c.reason;
+    EXPECT_NE(c.rule.find(rule), std::string::npos) << c.rule;
   }
 }
 
 TEST(GeneratedScenes, AMoverTouchingALargerStillObjectIsCutOutWhereTheOtherFrameSawThroughIt) {
   // A cyclist riding 0.16 m from a parked truck: none of it removed when judged with the truck.
-  expectCutOutWhereTheOtherFrameSawThroughIt("hdl-64e", "ego-fast", 2, 0.1, "cyclist", "parked-truck-1", 0.4);
+  expectCutOut("hdl-64e", "ego-fast", 2, 0.1, "cyclist", "parked-truck-1", 0.4);
 }
 
 TEST(GeneratedScenes, AMoverIsCutOutAtTheSpacingOfARigsLinesTogether) {
   // A cyclist beside a parked car 10 m from the dual rig: none of it removed in A when cut only
   // at the split tolerance, 86 % at 1.5 line spacings of one sensor (0.21 m), 92 % at those of
   // both sensors' lines, which interleave on it (0.11 m).
-  expectCutOutWhereTheOtherFrameSawThroughIt("vlp-32c-dual", "cyclists", 1, 0.5, "cyclist-ahead",
-                                             "parked-car-14", 0.9);
+  expectCutOut("vlp-32c-dual", "cyclists", 1, 0.5, "cyclist-ahead", "parked-car-14", 0.9);
   // A car squeezing 0.1-0.3 m past a parked car 12 m out: one sensor's 0.22 m cut kept the two in
   // one piece, and none of the car was removed in A.
-  expectCutOutWhereTheOtherFrameSawThroughIt("vlp-32c-dual", "parked-beside-movers", 5, 0.3, "car-squeezing",
-                                             "parked-right-2", 0.75);
+  expectCutOut("vlp-32c-dual", "parked-beside-movers", 5, 0.3, "car-squeezing", "parked-right-2", 0.75);
 }
 
 TEST(GeneratedScenes, AMoverCutOutOfAHeldClusterTakesItsSmallMostlyVacatedPieces) {
   // A car squeezing past a parked car, cut at 0.11 m into two large pieces and many small ones:
   // 77 % removed in A when only pieces holding tracking.min_points vacated places were cut out.
-  expectCutOutWhereTheOtherFrameSawThroughIt("hdl-64e", "parked-beside-movers", 5, 0.3, "car-squeezing",
-                                             "parked-right-2", 0.8);
+  expectCutOut("hdl-64e", "parked-beside-movers", 5, 0.3, "car-squeezing", "parked-right-2", 0.8);
+}
+
+TEST(GeneratedScenes, AnOncomingCarIsCutOutOfAParkedCarWhereItsMotionCarriesItUnseen) {
+  // A car coming towards the dual rig at 6.9 m/s, 0.1-0.3 m past a parked car: one cluster with it
+  // in A. What it left, B saw mostly behind the car itself, 0.7 m nearer: 18 of its points in A
+  // vacated, and none of it removed there. B's car, split from the parked car and removed,
+  // registered onto it both ways.
+  expectCutOut("vlp-32c-dual", "parked-beside-movers", 3, 0.1, "car-oncoming-squeezing", "parked-left-2", 0.5,
+               "the place a mover left", "could not see that the mover's motion carries onto it");
 }
 
 TEST(GeneratedScenes, AMoverIsCutOutOfAHeldClusterEvenWhereItIsMostOfIt) {
   // The same car 0.5 s on: its vacated pieces hold more than half the cluster (49 % of its points
   // vacated, kept as a whole); 77 % removed when a cut had to leave the larger part behind.
-  expectCutOutWhereTheOtherFrameSawThroughIt("hdl-64e", "parked-beside-movers", 5, 0.5, "car-squeezing",
-                                             "parked-right-2", 0.85);
+  expectCutOut("hdl-64e", "parked-beside-movers", 5, 0.5, "car-squeezing", "parked-right-2", 0.85);
 }
 
 TEST(GeneratedScenes, ASliceRegisteredOntoAnotherObjectDoesNotCutAVehicleApart) {
