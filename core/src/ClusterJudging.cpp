@@ -221,13 +221,16 @@ class FrameJudge {
       // Cut where its parts clearly disagree: a mover touching a wall, a hedge or a parked car.
       // A part is cut out as a mover only when it is seen moving (see seenMoving); another stays
       // behind as static when larger than a vehicle, or when its own registration found no
-      // motion and the mover's motion, one the decision gave weight, does not carry it: the
-      // rest of a vehicle slides along itself with it (a truck's side, seen apart, looks still).
-      const bool cut = std::any_of(split.begin(), split.end(), [&](const JudgedCluster& mover) {
-        return seenMoving(mover.cluster) &&
-               std::any_of(split.begin(), split.end(),
-                           [&](const JudgedCluster& j) { return staysBehind(j, mover); });
-      });
+      // motion and the motion of every part seen moving, where the decision gave it weight, does
+      // not carry it: the rest of a vehicle slides along itself with it (a truck's side, seen
+      // apart, looks still), and the parts of a car 3 m away register a little apart, so that one
+      // part's motion may carry it where another's does not.
+      std::vector<const JudgedCluster*> movers;
+      for (const JudgedCluster& j : split)
+        if (seenMoving(j.cluster)) movers.push_back(&j);
+      const bool cut =
+          !movers.empty() && std::any_of(split.begin(), split.end(),
+                                         [&](const JudgedCluster& j) { return staysBehind(j, movers); });
       if (!cut) {
         std::vector<JudgedCluster> byMotion = splitByMotion(whole, otherWhole, k, all);
         if (byMotion.empty()) byMotion = splitByVacated(whole, otherWhole, k, all);
@@ -444,23 +447,28 @@ class FrameJudge {
                       track.partner, why, "split by vacated places");
   }
 
-  // Whether part `j` of a cluster stays behind the motion of its part `mover` (see judgeAll).
-  bool staysBehind(const JudgedCluster& j, const JudgedCluster& mover) const {
+  // Whether part `j` of a cluster stays behind the motion of its parts seen moving (see judgeAll).
+  bool staysBehind(const JudgedCluster& j, const std::vector<const JudgedCluster*>& movers) const {
     if (j.cluster.dynamic || j.cluster.ambiguous || -j.cluster.score < params_.decision.ambiguity)
       return false;
     if ((j.cluster.max - j.cluster.min).head<2>().maxCoeff() > params_.change.tracking.max_extent)
       return true;
     const Cue* motion = findCue(j.cluster, "motion");
     if (!motion || motion->vote >= 0) return false;
-    // A motion the decision gave no weight (a slice registered onto another object) says
-    // nothing of what it would carry.
-    const Cue* moverMotion = findCue(mover.cluster, "motion");
-    if (!moverMotion || !(moverMotion->weight > 0)) return false;
     const double still = alignedShare(*self_.judged, j.cluster.indices, *other_.restIndex,
                                       Eigen::Vector3f::Zero(), tolerance_);
-    const double carried =
-        alignedShare(*self_.judged, j.cluster.indices, *other_.restIndex, mover.translation, tolerance_);
-    return still - carried >= params_.change.tracking.min_gain;
+    // A motion the decision gave no weight (a slice registered onto another object) says
+    // nothing of what it would carry.
+    bool weighed = false;
+    for (const JudgedCluster* mover : movers) {
+      const Cue* moverMotion = findCue(mover->cluster, "motion");
+      if (!moverMotion || !(moverMotion->weight > 0)) continue;
+      weighed = true;
+      const double carried =
+          alignedShare(*self_.judged, j.cluster.indices, *other_.restIndex, mover->translation, tolerance_);
+      if (still - carried < params_.change.tracking.min_gain) return false;
+    }
+    return weighed;
   }
 
   int f_;

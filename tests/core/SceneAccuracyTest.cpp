@@ -367,6 +367,15 @@ TEST(GeneratedScenes, ASliceRegisteredOntoAnotherObjectDoesNotCutAVehicleApart) 
   EXPECT_GT(removed, 0.9);
 }
 
+TEST(GeneratedScenes, APartStaysBehindAVehicleOnlyWhereNoneOfItsMovingPartsCarriesIt) {
+  // A car passing 3 m from a VLP-32C, its side sliding along itself, clustered in parts whose
+  // registrations differ by 20 cm across its side: by one of them the rest of the side stayed
+  // behind, though another carried it as well as staying put: 58 % of the car removed in A.
+  const auto [removed, points] = removedInScenario("passing", 3, "vlp-32c", 0.1, "car-passed");
+  ASSERT_GT(points, 1000);
+  EXPECT_GT(removed, 0.95);
+}
+
 // A mover in one cluster with a parked car in the parked-beside-movers scene: more than
 // `minShare` of its points in A are removed, and the cluster is split by motion into a removed
 // part and a kept one.
