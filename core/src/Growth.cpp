@@ -345,13 +345,15 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     part.motion = mover.motion;
     part.dynamic = true;
     part.rule = "the place a mover left";
-    char why[300];
+    char why[200];
     std::snprintf(why, sizeof why,
                   "removed: cut out of cluster %d, where cluster %d of the other frame, removed as moving "
-                  "(%.1f m/s), was at this frame's time: %zu points the other frame saw through, %zu it "
-                  "could not see that the mover's motion carries onto it",
-                  match.id, mover.id, mover.speed, seenThrough, cut.size() - seenThrough);
+                  "(%.1f m/s), was at this frame's time: %zu points the other frame saw through",
+                  match.id, mover.id, mover.speed, seenThrough);
     part.reason = why;
+    if (cut.size() > seenThrough)
+      part.reason += ", " + std::to_string(cut.size() - seenThrough) +
+                     " it could not see that the mover's motion carries onto it";
     Cluster& rest = clusters[static_cast<std::size_t>(mover.match)];
     std::vector<char> isCut(there.evidence.size(), 0);
     for (int i : cut) isCut[static_cast<std::size_t>(i)] = 1;

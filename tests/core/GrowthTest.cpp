@@ -198,6 +198,11 @@ TEST(Growth, TheMoversPlaceItHidesItselfIsCutOutWhenItsMotionIsWeighed) {
   oncoming.cut();
   ASSERT_EQ(oncoming.clusters.size(), 3u);
   EXPECT_EQ(oncoming.clusters[2].indices, oncoming.cyclist);
+  EXPECT_NE(oncoming.clusters[2].reason.find("0 points the other frame saw through, " +
+                                             std::to_string(oncoming.cyclist.size()) +
+                                             " it could not see that the mover's motion carries onto it"),
+            std::string::npos)
+      << oncoming.clusters[2].reason;
   EXPECT_EQ(oncoming.clusters[0].indices, oncoming.truck);
 
   PastATruck alone;

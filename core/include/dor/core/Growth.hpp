@@ -82,12 +82,12 @@ void removeWhereMoversWere(std::vector<Cluster>& clusters, FrameLabels& a, Frame
 // points carried there by its tracked motion. Of its match, when kept, the points the other frame
 // saw through (vacated) within `distance` (m) of them, and those within `connect` (m) of one of
 // these in turn, are the mover in that frame, clustered with what it touched (a cyclist passing a
-// parked truck); so are those it could not see (occluded or unobserved: an oncoming car hides its
-// own place) within `distance` of them, when the decision weighed the mover's motion. They become a removed
-// cluster of their own, appended to `clusters`, when there are `minPoints` of them (what tracking needs to
-// follow a cluster). Per frame: `cloud` (A's coordinates, as the change stage judged it) and `evidence` (per
-// point, see visibilityEvidence); `backgroundShift` (m) is what Cluster::displacement leaves out; `origin`:
-// A's sensor, for the clusters' range.
+// parked truck); so are those it could not see (occluded or unobserved: an oncoming car hides
+// its own place) within `distance` of them, when the decision weighed the mover's motion. They
+// become a removed cluster of their own, appended to `clusters`, when there are `minPoints` of
+// them (what tracking needs to follow a cluster). Per frame: `cloud` (A's coordinates, as the
+// change stage judged it) and `evidence` (per point, see visibilityEvidence); `backgroundShift`
+// (m) is what Cluster::displacement leaves out; `origin`: A's sensor, for the clusters' range.
 struct FootprintFrame {
   const Cloud& cloud;
   const std::vector<Evidence>& evidence;
