@@ -225,12 +225,18 @@ class FrameJudge {
       // not carry it: the rest of a vehicle slides along itself with it (a truck's side, seen
       // apart, looks still), and the parts of a car 3 m away register a little apart, so that one
       // part's motion may carry it where another's does not.
-      std::vector<const JudgedCluster*> movers;
+      bool anyMover = false;
+      // A motion the decision gave no weight (a slice registered onto another object) says
+      // nothing of what it would carry.
+      std::vector<const JudgedCluster*> weighedMovers;
       for (const JudgedCluster& j : split)
-        if (seenMoving(j.cluster)) movers.push_back(&j);
-      const bool cut =
-          !movers.empty() && std::any_of(split.begin(), split.end(),
-                                         [&](const JudgedCluster& j) { return staysBehind(j, movers); });
+        if (seenMoving(j.cluster)) {
+          anyMover = true;
+          if (motionWeighed(j.cluster)) weighedMovers.push_back(&j);
+        }
+      const bool cut = anyMover && std::any_of(split.begin(), split.end(), [&](const JudgedCluster& j) {
+                         return staysBehind(j, weighedMovers);
+                       });
       if (!cut) {
         std::vector<JudgedCluster> byMotion = splitByMotion(whole, otherWhole, k, all);
         if (byMotion.empty()) byMotion = splitByVacated(whole, otherWhole, k, all);
@@ -447,28 +453,22 @@ class FrameJudge {
                       track.partner, why, "split by vacated places");
   }
 
-  // Whether part `j` of a cluster stays behind the motion of its parts seen moving (see judgeAll).
-  bool staysBehind(const JudgedCluster& j, const std::vector<const JudgedCluster*>& movers) const {
+  // Whether part `j` of a cluster stays behind the motion of its parts seen moving, of which
+  // `weighedMovers` are those whose motion the decision weighed (see judgeAll).
+  bool staysBehind(const JudgedCluster& j, const std::vector<const JudgedCluster*>& weighedMovers) const {
     if (j.cluster.dynamic || j.cluster.ambiguous || -j.cluster.score < params_.decision.ambiguity)
       return false;
     if ((j.cluster.max - j.cluster.min).head<2>().maxCoeff() > params_.change.tracking.max_extent)
       return true;
     const Cue* motion = findCue(j.cluster, "motion");
-    if (!motion || motion->vote >= 0) return false;
+    if (!motion || motion->vote >= 0 || weighedMovers.empty()) return false;
     const double still = alignedShare(*self_.judged, j.cluster.indices, *other_.restIndex,
                                       Eigen::Vector3f::Zero(), tolerance_);
-    // A motion the decision gave no weight (a slice registered onto another object) says
-    // nothing of what it would carry.
-    bool weighed = false;
-    for (const JudgedCluster* mover : movers) {
-      const Cue* moverMotion = findCue(mover->cluster, "motion");
-      if (!moverMotion || !(moverMotion->weight > 0)) continue;
-      weighed = true;
+    return std::all_of(weighedMovers.begin(), weighedMovers.end(), [&](const JudgedCluster* mover) {
       const double carried =
           alignedShare(*self_.judged, j.cluster.indices, *other_.restIndex, mover->translation, tolerance_);
-      if (still - carried < params_.change.tracking.min_gain) return false;
-    }
-    return weighed;
+      return still - carried >= params_.change.tracking.min_gain;
+    });
   }
 
   int f_;

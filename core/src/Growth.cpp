@@ -155,8 +155,7 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
           " but not part of it: " + (held ? "its own registration holds it in place" : "as large as it");
       std::string carried;
       if (held || c.indices.size() >= o.indices.size()) {
-        const Cue* motion = findCue(o, "motion");
-        if (!motion || !(motion->weight > 0)) {
+        if (!motionWeighed(o)) {
           if (refused.empty()) refused = notPart;
           continue;
         }
@@ -229,6 +228,11 @@ void growDynamicClusters(std::vector<Cluster>& clusters, std::size_t first, std:
   }
 }
 
+bool motionWeighed(const Cluster& c) {
+  const Cue* motion = findCue(c, "motion");
+  return motion && motion->weight > 0;
+}
+
 bool seenMoving(const Cluster& c) {
   const Cue *motion = findCue(c, "motion"), *swept = findCue(c, "swept"), *vacated = findCue(c, "vacated");
   return c.dynamic && !c.ambiguous && motion && motion->vote > 0 &&
@@ -294,8 +298,7 @@ void cutOutMovers(std::vector<Cluster>& clusters, FrameLabels& a, FrameLabels& b
     // see (a mover coming towards the sensor hides its own place), those it carries onto the
     // mover are taken too when the decision weighed its motion: only a mutual, consistent
     // registration speaks for points that nothing saw.
-    const Cue* motion = findCue(mover, "motion");
-    const bool weighed = motion && motion->weight > 0;
+    const bool weighed = motionWeighed(mover);
     Indices vacated, hidden;
     for (int i : match.indices) {
       const Evidence e = there.evidence[static_cast<std::size_t>(i)];

@@ -52,6 +52,10 @@ void describePoints(Cluster& c, const Cloud& cloud, const std::vector<Evidence>&
 // The cluster's cue named `name` ("vacated", "motion", "swept"), or none.
 const Cue* findCue(const Cluster& c, const std::string& name);
 
+// Its motion cue has weight in the decision: a registration mutual and consistent both ways,
+// confirmed by its swept places where it shifted beyond the match tolerance.
+bool motionWeighed(const Cluster& c);
+
 // Removed as moving on the evidence of both frames: not ambiguous, its registration found it moved
 // (its motion cue votes moving, however little that registration is trusted: a slice's partner in
 // the other frame may be another slice) and the other frame saw it gone from where it was (its
