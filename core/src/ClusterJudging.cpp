@@ -202,8 +202,11 @@ class FrameJudge {
         tolerance_(static_cast<float>(in.params.change.visibility.match_tolerance)) {
     // The other frame's cluster of each of its points (-1: none), for what a split part stays by.
     otherClusterOf_.assign(other_.cloud->size(), -1);
-    for (std::size_t c = 0; c < other_.clusters.size(); ++c)
+    for (std::size_t c = 0; c < other_.clusters.size(); ++c) {
       for (int i : other_.clusters[c]) otherClusterOf_[static_cast<std::size_t>(i)] = static_cast<int>(c);
+      otherCentroids_.push_back(centroidOf(*other_.judged, other_.clusters[c]));
+      otherTrackable_.push_back(trackable(*other_.judged, other_.clusters[c], in.params.change.tracking));
+    }
   }
 
   std::vector<JudgedCluster> judgeAll() const {
@@ -304,20 +307,20 @@ class FrameJudge {
   // object, its parts seen differently); both reasons then start with `why`, both rules with
   // `rule`.
   std::vector<JudgedCluster> judgeSplit(const ClusterSet& self, const ClusterSet& other, std::size_t k,
-                                        Indices carried, Indices stays, const Eigen::Vector3f& start,
-                                        int staysBy, const std::string& why, const std::string& rule) const {
+                                        Indices carried, Indices stays, int carriedOnto,
+                                        const Eigen::Vector3f& start, int staysBy, const std::string& why,
+                                        const std::string& rule) const {
     std::sort(carried.begin(), carried.end());
     std::sort(stays.begin(), stays.end());
-    const ClusterTrack& track = self.tracks[k];
     const Cloud& cloud = *self.frame.judged;
     const Cloud& otherCloud = *other.frame.judged;
-    const Indices& partnerMembers = other.clusters[static_cast<std::size_t>(track.partner)];
+    const Indices& partnerMembers = other.clusters[static_cast<std::size_t>(carriedOnto)];
     const ClusteredFrame selfFrame{cloud, self.clusters, self.frame.judgedSensors, self.frame.resolution};
     const ClusteredFrame otherFrame{otherCloud, other.clusters, other.frame.judgedSensors,
                                     other.frame.resolution};
     const TrackingParams& t = params_.change.tracking;
     PartTrack moving;
-    moving.partner = track.partner;
+    moving.partner = carriedOnto;
     moving.forward = registerClusterFrom(selfFrame, carried, otherCloud, partnerMembers, start, t);
     moving.back =
         registerClusterFrom(otherFrame, partnerMembers, cloud, carried, -moving.forward.translation, t);
@@ -399,8 +402,8 @@ class FrameJudge {
         "split from a cluster of %zu points: %zu its registration carries onto its partner, %zu stay "
         "by points of the other frame where they are; ",
         members.size(), carried.size(), stays.size());
-    return judgeSplit(self, other, k, std::move(carried), std::move(stays), track.motion.translation, staysBy,
-                      why, "split by motion");
+    return judgeSplit(self, other, k, std::move(carried), std::move(stays), track.partner,
+                      track.motion.translation, staysBy, why, "split by motion");
   }
 
   // A kept cluster that its registration holds in place, while the other frame saw through part
@@ -409,10 +412,10 @@ class FrameJudge {
   // taken together, see rigLineSpacing; the pieces of one surface stay whole, as
   // joinAcrossScanLines joins lines), the pieces holding tracking.min_points of those vacated
   // places, or mostly vacated (the small pieces of the mover that the cut leaves), are
-  // registered on their own onto its partner from no shift, the rest in place; where the pieces
-  // are then seen moving and the rest is not, the cluster is split in two, whichever part is
-  // larger. A sensor whose spacing there is not below cluster.tolerance cuts nothing the
-  // clustering did not.
+  // registered on their own onto its partner from no shift (or onto the other frame's mover
+  // clustered apart, below), the rest in place; where the pieces are then seen moving and the
+  // rest is not, the cluster is split in two, whichever part is larger. A sensor whose spacing there is not
+  // below cluster.tolerance cuts nothing the clustering did not.
   std::vector<JudgedCluster> splitByVacated(const ClusterSet& self, const ClusterSet& other, std::size_t k,
                                             const JudgedCluster& all) const {
     const ClusterTrack& track = self.tracks[k];
@@ -449,8 +452,41 @@ class FrameJudge {
         "split from a cluster of %zu points held in place: %zu of its points %.2f m apart the other "
         "frame saw through in part, %zu the rest; ",
         members.size(), carried.size(), fine.tolerance, stays.size());
-    return judgeSplit(self, other, k, std::move(carried), std::move(stays), Eigen::Vector3f::Zero(),
-                      track.partner, why, "split by vacated places");
+    std::vector<JudgedCluster> split =
+        judgeSplit(self, other, k, carried, stays, track.partner, Eigen::Vector3f::Zero(), track.partner, why,
+                   "split by vacated places");
+    if (!split.empty()) return split;
+    // Not in the partner: the mover was clustered apart in the other frame (a cyclist beside a
+    // parked truck in one frame only), and left its place there too. The pieces are registered
+    // onto the cluster tracking would have paired them with, from the offset of the two; a
+    // motion the decision gave no weight does not cut, nor one onto a cluster still in place (an
+    // edge of a wall seen through, registered onto another piece of it).
+    const Eigen::Vector3f carriedCentroid = centroidOf(cloud, carried);
+    std::vector<char> candidate = otherTrackable_;
+    candidate[static_cast<std::size_t>(track.partner)] = 0;
+    const int apart =
+        nearestSimilarCluster(other.clusters, otherCentroids_, candidate, carriedCentroid, carried.size(),
+                              params_.change.tracking.max_speed * in_.gap, params_.change.tracking);
+    if (apart < 0 || !leftItsPlace(other.clusters[static_cast<std::size_t>(apart)])) return {};
+    const Eigen::Vector3f offset = otherCentroids_[static_cast<std::size_t>(apart)] - carriedCentroid;
+    split =
+        judgeSplit(self, other, k, std::move(carried), std::move(stays), apart, offset, track.partner,
+                   why + std::string("the other frame's mover clustered apart; "), "split by vacated places");
+    if (split.empty() || !motionWeighed(split.front().cluster)) return {};
+    return split;
+  }
+
+  // Whether the other frame's `members` were seen vacated here, as the vacated cue would vote:
+  // more than decision.evidence.vacated_share of those observed.
+  bool leftItsPlace(const Indices& members) const {
+    const auto& evidenceOf = in_.evidence[static_cast<std::size_t>(1 - f_)];
+    std::size_t observed = 0, vacated = 0;
+    for (int i : members) {
+      const Evidence e = evidenceOf[static_cast<std::size_t>(i)];
+      observed += e == Evidence::Matched || e == Evidence::Vacated;
+      vacated += e == Evidence::Vacated;
+    }
+    return observed > 0 && static_cast<double>(vacated) > params_.decision.evidence.vacated_share * observed;
   }
 
   // Whether part `j` of a cluster stays behind the motion of its parts seen moving, of which
@@ -478,6 +514,8 @@ class FrameJudge {
   const FrameStages& other_;
   float tolerance_;  // m, change.visibility.match_tolerance
   std::vector<int> otherClusterOf_;
+  std::vector<Eigen::Vector3f> otherCentroids_;  // of the other frame's clusters
+  std::vector<char> otherTrackable_;             // the other frame's clusters tracking registers
 };
 
 }  // namespace

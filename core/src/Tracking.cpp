@@ -12,13 +12,14 @@
 #include "dor/core/PointIndex.hpp"
 
 namespace dor {
-namespace {
 
 Eigen::Vector3f centroidOf(const Cloud& cloud, const Indices& members) {
   Eigen::Vector3f sum = Eigen::Vector3f::Zero();
   for (int i : members) sum += cloud[static_cast<std::size_t>(i)].getVector3fMap();
   return sum / static_cast<float>(members.size());
 }
+
+namespace {
 
 // The lowest and highest x and y of the members.
 std::pair<Eigen::Vector2f, Eigen::Vector2f> horizontalExtent(const Cloud& cloud, const Indices& members) {
@@ -181,11 +182,31 @@ ClusterMotion registerClusterFrom(const ClusteredFrame& fromFrame, const Indices
   return registration.alignedFrom(start);
 }
 
+bool trackable(const Cloud& cloud, const Indices& members, const TrackingParams& params) {
+  return shapeOf(cloud, members, params).spread >= 0;
+}
+
+int nearestSimilarCluster(const std::vector<Indices>& clusters, const std::vector<Eigen::Vector3f>& centroids,
+                          const std::vector<char>& candidate, const Eigen::Vector3f& centroid,
+                          std::size_t points, double maxShift, const TrackingParams& params) {
+  double best = maxShift;
+  int nearest = -1;
+  for (std::size_t j = 0; j < clusters.size(); ++j) {
+    if (!candidate[j]) continue;
+    const double ratio = static_cast<double>(clusters[j].size()) / static_cast<double>(points);
+    const double distance = (centroids[j] - centroid).norm();
+    if (ratio * params.max_size_ratio < 1 || ratio > params.max_size_ratio || distance >= best) continue;
+    best = distance;
+    nearest = static_cast<int>(j);
+  }
+  return nearest;
+}
+
 std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const ClusteredFrame& other,
                                         double maxShift, const ChangeParams& params) {
   const TrackingParams& t = params.tracking;
   std::vector<char> otherTrackable;
-  for (const auto& c : other.clusters) otherTrackable.push_back(shapeOf(other.cloud, c, t).spread >= 0);
+  for (const auto& c : other.clusters) otherTrackable.push_back(trackable(other.cloud, c, t));
   std::vector<Eigen::Vector3f> theirs;
   for (const auto& c : other.clusters) theirs.push_back(centroidOf(other.cloud, c));
   // Which cluster of the other frame holds the points right where this cluster's points are.
@@ -223,18 +244,9 @@ std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const Cluste
       // or the same object clustered differently); otherwise the nearest similar cluster.
       track.partner = inPlacePartner(members);
       const bool apart = track.partner < 0;
-      if (apart) {
-        double best = maxShift;
-        for (std::size_t j = 0; j < other.clusters.size(); ++j) {
-          if (!otherTrackable[j]) continue;
-          const double ratio =
-              static_cast<double>(other.clusters[j].size()) / static_cast<double>(members.size());
-          const double distance = (theirs[j] - mine).norm();
-          if (ratio * t.max_size_ratio < 1 || ratio > t.max_size_ratio || distance >= best) continue;
-          best = distance;
-          track.partner = static_cast<int>(j);
-        }
-      }
+      if (apart)
+        track.partner =
+            nearestSimilarCluster(other.clusters, theirs, otherTrackable, mine, members.size(), maxShift, t);
       if (track.partner < 0) continue;
       track.motion = registerCluster(self.cloud, members, other.cloud,
                                      other.clusters[static_cast<std::size_t>(track.partner)],

@@ -285,13 +285,22 @@ TEST(GeneratedScenes, AParkedCarIsNotPairedWithTheCarPassingItForASlightlyBetter
 // A mover one cluster in A with a still object: at least `minShare` of the mover's points in A
 // are removed, every cluster holding them cut out by `rule` and saying `said`, and of the still
 // object's no more than a tenth of that (points along the seam). By default, the whole registered
-// in place (one cluster in both frames), the cut is the split by vacated places.
+// in place (one cluster in both frames), the cut is the split by vacated places. With
+// `asTheMatrixDraws`, B is drawn among frames at the matrix's gaps, as `dor matrix` runs it (each
+// frame's noise and dropout differ from a pair drawn alone).
 void expectCutOut(const std::string& sensor, const std::string& scenario, std::uint32_t seed, double gap,
                   const std::string& mover, const std::string& still, double minShare,
                   const std::string& rule = "split by vacated places",
-                  const std::string& said = "held in place") {
-  const auto seq = sim::generateScenario(scenario, seed, sim::sensorProfile(sensor), {0.0, gap});
-  const FramePair pair = firstPairOf(seq);
+                  const std::string& said = "held in place", bool asTheMatrixDraws = false) {
+  std::vector<double> times = {0.0, gap};
+  if (asTheMatrixDraws) times = {0.0, 0.1, 0.3, 0.5};
+  const auto seq = sim::generateScenario(scenario, seed, sim::sensorProfile(sensor), times);
+  const auto b = static_cast<int>(std::find(times.begin(), times.end(), gap) - times.begin());
+  ASSERT_LT(b, static_cast<int>(times.size()));
+  FramePair pair;
+  pair.a = seq.frames[0].frame;
+  pair.b = seq.frames[static_cast<std::size_t>(b)].frame;
+  pair.b_to_a = seq.transformBToA(0, b);
   const auto result = runPipeline(pair, PipelineParams{});
   const std::uint32_t moverInstance = objectNamed(seq, mover).instance;
   const std::uint32_t stillInstance = objectNamed(seq, still).instance;
@@ -340,6 +349,14 @@ TEST(GeneratedScenes, AMoverCutOutOfAHeldClusterTakesItsSmallMostlyVacatedPieces
   // A car squeezing past a parked car, cut at 0.11 m into two large pieces and many small ones:
   // 77 % removed in A when only pieces holding tracking.min_points vacated places were cut out.
   expectCutOut("hdl-64e", "parked-beside-movers", 5, 0.3, "car-squeezing", "parked-right-2", 0.8);
+}
+
+TEST(GeneratedScenes, AMoverCutOutOfAHeldClusterIsRegisteredOntoItselfWhereTheOtherFrameClusteredItApart) {
+  // The cyclist beside the parked truck 0.5 s on: in B it rode 1.3 m on, clear of the truck, and
+  // is a cluster of its own. Registered onto the truck, A's partner, its vacated pieces showed no
+  // motion: none of it was removed in A.
+  expectCutOut("hdl-64e", "ego-fast", 2, 0.5, "cyclist", "parked-truck-1", 0.85, "split by vacated places",
+               "the other frame's mover clustered apart", /*asTheMatrixDraws=*/true);
 }
 
 TEST(GeneratedScenes, AnOncomingCarIsCutOutOfAParkedCarWhereItsMotionCarriesItUnseen) {

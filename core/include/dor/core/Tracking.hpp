@@ -27,6 +27,8 @@ namespace dor {
 // alignment's), and a vertical shift would fit one face of an object onto another face of it in
 // the other frame (a bumper onto the windscreen above it), or fit the different heights at which
 // the scan lines cross a walker.
+Eigen::Vector3f centroidOf(const Cloud& cloud, const Indices& members);
+
 struct ClusterMotion {
   Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // m, maps `from` onto `to`; z = 0
   double inlier_share = 0;  // points of `from` within `inlier_distance` after alignment
@@ -64,6 +66,15 @@ struct ClusterTrack {
   // own points; only where it left its old place (its swept points) can show it.
   Eigen::Vector2f face_normal = Eigen::Vector2f::Zero();
 };
+
+// Whether tracking registers the members: tracking.min_points or more, within tracking.max_extent.
+bool trackable(const Cloud& cloud, const Indices& members, const TrackingParams& params);
+
+// Of the clusters marked `candidate` (with their `centroids`), the one nearest `centroid` within
+// `maxShift` that has between 1/tracking.max_size_ratio and that ratio times `points`; -1: none.
+int nearestSimilarCluster(const std::vector<Indices>& clusters, const std::vector<Eigen::Vector3f>& centroids,
+                          const std::vector<char>& candidate, const Eigen::Vector3f& centroid,
+                          std::size_t points, double maxShift, const TrackingParams& params);
 
 // Pairs each cluster of `self` with the cluster of `other` that holds most of its points in
 // place, else with the nearest one of similar size within `maxShift`, and registers it there.
