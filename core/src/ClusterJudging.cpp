@@ -414,8 +414,8 @@ class FrameJudge {
   // places, or mostly vacated (the small pieces of the mover that the cut leaves), are
   // registered on their own onto its partner from no shift (or onto the other frame's mover
   // clustered apart, below), the rest in place; where the pieces are then seen moving and the
-  // rest is not, the cluster is split in two, whichever part is larger. A sensor whose spacing there is not
-  // below cluster.tolerance cuts nothing the clustering did not.
+  // rest is not, the cluster is split in two, whichever part is larger. A sensor whose spacing
+  // there is not below cluster.tolerance cuts nothing the clustering did not.
   std::vector<JudgedCluster> splitByVacated(const ClusterSet& self, const ClusterSet& other, std::size_t k,
                                             const JudgedCluster& all) const {
     const ClusterTrack& track = self.tracks[k];
