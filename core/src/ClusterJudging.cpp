@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -202,11 +203,8 @@ class FrameJudge {
         tolerance_(static_cast<float>(in.params.change.visibility.match_tolerance)) {
     // The other frame's cluster of each of its points (-1: none), for what a split part stays by.
     otherClusterOf_.assign(other_.cloud->size(), -1);
-    for (std::size_t c = 0; c < other_.clusters.size(); ++c) {
+    for (std::size_t c = 0; c < other_.clusters.size(); ++c)
       for (int i : other_.clusters[c]) otherClusterOf_[static_cast<std::size_t>(i)] = static_cast<int>(c);
-      otherCentroids_.push_back(centroidOf(*other_.judged, other_.clusters[c]));
-      otherTrackable_.push_back(trackable(*other_.judged, other_.clusters[c], in.params.change.tracking));
-    }
   }
 
   std::vector<JudgedCluster> judgeAll() const {
@@ -461,19 +459,37 @@ class FrameJudge {
     // onto the cluster tracking would have paired them with, from the offset of the two; a
     // motion the decision gave no weight does not cut, nor one onto a cluster still in place (an
     // edge of a wall seen through, registered onto another piece of it).
+    const OtherClusters& others = otherClusters();
     const Eigen::Vector3f carriedCentroid = centroidOf(cloud, carried);
-    std::vector<char> candidate = otherTrackable_;
+    std::vector<char> candidate = others.trackable;
     candidate[static_cast<std::size_t>(track.partner)] = 0;
     const int apart =
-        nearestSimilarCluster(other.clusters, otherCentroids_, candidate, carriedCentroid, carried.size(),
+        nearestSimilarCluster(other.clusters, others.centroids, candidate, carriedCentroid, carried.size(),
                               params_.change.tracking.max_speed * in_.gap, params_.change.tracking);
     if (apart < 0 || !leftItsPlace(other.clusters[static_cast<std::size_t>(apart)])) return {};
-    const Eigen::Vector3f offset = otherCentroids_[static_cast<std::size_t>(apart)] - carriedCentroid;
+    const Eigen::Vector3f offset = others.centroids[static_cast<std::size_t>(apart)] - carriedCentroid;
     split =
         judgeSplit(self, other, k, std::move(carried), std::move(stays), apart, offset, track.partner,
                    why + std::string("the other frame's mover clustered apart; "), "split by vacated places");
     if (split.empty() || !motionWeighed(split.front().cluster)) return {};
     return split;
+  }
+
+  // The other frame's whole clusters as tracking pairs them, measured when first asked for: only
+  // the rare cut onto a mover clustered apart needs them.
+  struct OtherClusters {
+    std::vector<Eigen::Vector3f> centroids;
+    std::vector<char> trackable;
+  };
+  const OtherClusters& otherClusters() const {
+    if (!otherClusters_) {
+      otherClusters_.emplace();
+      for (const Indices& c : other_.clusters) {
+        otherClusters_->centroids.push_back(centroidOf(*other_.judged, c));
+        otherClusters_->trackable.push_back(trackable(*other_.judged, c, params_.change.tracking));
+      }
+    }
+    return *otherClusters_;
   }
 
   // Whether the other frame's `members` were seen vacated here, as the vacated cue would vote:
@@ -514,8 +530,7 @@ class FrameJudge {
   const FrameStages& other_;
   float tolerance_;  // m, change.visibility.match_tolerance
   std::vector<int> otherClusterOf_;
-  std::vector<Eigen::Vector3f> otherCentroids_;  // of the other frame's clusters
-  std::vector<char> otherTrackable_;             // the other frame's clusters tracking registers
+  mutable std::optional<OtherClusters> otherClusters_;  // see otherClusters
 };
 
 }  // namespace

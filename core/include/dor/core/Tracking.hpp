@@ -27,8 +27,6 @@ namespace dor {
 // alignment's), and a vertical shift would fit one face of an object onto another face of it in
 // the other frame (a bumper onto the windscreen above it), or fit the different heights at which
 // the scan lines cross a walker.
-Eigen::Vector3f centroidOf(const Cloud& cloud, const Indices& members);
-
 struct ClusterMotion {
   Eigen::Vector3f translation = Eigen::Vector3f::Zero();  // m, maps `from` onto `to`; z = 0
   double inlier_share = 0;  // points of `from` within `inlier_distance` after alignment
@@ -66,6 +64,8 @@ struct ClusterTrack {
   // own points; only where it left its old place (its swept points) can show it.
   Eigen::Vector2f face_normal = Eigen::Vector2f::Zero();
 };
+
+Eigen::Vector3f centroidOf(const Cloud& cloud, const Indices& members);
 
 // Whether tracking registers the members: tracking.min_points or more, within tracking.max_extent.
 bool trackable(const Cloud& cloud, const Indices& members, const TrackingParams& params);
