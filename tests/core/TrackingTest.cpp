@@ -20,18 +20,6 @@ Indices addFace(Cloud& cloud, float x, float bottom, float top) {
   return members;
 }
 
-// Per member: Matched where the other frame has a point within `distance`, else seen through.
-std::vector<Evidence> matchedWithin(const Cloud& cloud, const Indices& members, const PointIndex& otherPoints,
-                                    float distance) {
-  std::vector<Evidence> evidence;
-  for (int i : members)
-    evidence.push_back(
-        otherPoints.nearestWithin(cloud[static_cast<std::size_t>(i)].getVector3fMap(), distance).index >= 0
-            ? Evidence::Matched
-            : Evidence::Vacated);
-  return evidence;
-}
-
 }  // namespace
 
 // A car following the ego, 1.9 m nearer in B: its bumper face of A reached the windscreen face of
@@ -127,7 +115,12 @@ TEST(Tracking, AFaceSlidingAlongItselfLessThanTheToleranceLeavesPlacesBeyondTheC
   for (int i : movedFace) moved[static_cast<std::size_t>(i)].y += 0.25f;
   const PointIndex otherPoints(moved, movedFace);
   const std::vector<Evidence> matched(face.size(), Evidence::Matched);
-  const std::vector<Evidence> fine = matchedWithin(a, face, otherPoints, coverage);
+  std::vector<Evidence> fine;
+  for (int i : face)
+    fine.push_back(
+        otherPoints.nearestWithin(a[static_cast<std::size_t>(i)].getVector3fMap(), coverage).index >= 0
+            ? Evidence::Matched
+            : Evidence::Vacated);
 
   EXPECT_EQ(
       sweptPoints(a, face, matched, fine, face, shift, tolerance, tolerance, moved, otherPoints).observed, 0);
@@ -154,7 +147,13 @@ TEST(Tracking, APlaceFilledByAPartMovingWithTheClusterIsNoSignItStayed) {
   restB.insert(restB.end(), bumperB.begin(), bumperB.end());
   const PointIndex otherPoints(b, restB);
   constexpr float tolerance = 0.3f;
-  const std::vector<Evidence> evidence = matchedWithin(a, window, otherPoints, tolerance);
+  // Matched where the other frame has a point within the tolerance, else seen through.
+  std::vector<Evidence> evidence;
+  for (int i : window)
+    evidence.push_back(
+        otherPoints.nearestWithin(a[static_cast<std::size_t>(i)].getVector3fMap(), tolerance).index >= 0
+            ? Evidence::Matched
+            : Evidence::Vacated);
 
   const SweptPoints alone =
       sweptPoints(a, window, evidence, evidence, window, shift, tolerance, tolerance, b, otherPoints);
