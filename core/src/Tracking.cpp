@@ -419,11 +419,10 @@ Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const s
 }
 
 SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
-                        const std::vector<Evidence>& fineEvidence, const Indices& carried,
-                        const Eigen::Vector3f& translation, float coverage, float tolerance,
+                        const Indices& carried, const Eigen::Vector3f& translation, float tolerance,
                         const Cloud& otherCloud, const PointIndex& otherPoints) {
   SweptPoints swept;
-  if (translation.norm() <= coverage) return swept;
+  if (translation.norm() <= tolerance) return swept;
   Cloud moved;
   moved.reserve(carried.size());
   for (int i : carried) {
@@ -435,24 +434,19 @@ SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::v
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
   const PointIndex index(moved, all);
   for (std::size_t k = 0; k < members.size(); ++k) {
+    if (evidence[k] != Evidence::Matched && evidence[k] != Evidence::Vacated) continue;
     const Eigen::Vector3f p = cloud[static_cast<std::size_t>(members[k])].getVector3fMap();
-    const PointIndex::Neighbour near = index.nearestWithin(p, tolerance);
-    // Left by less than the tolerance: judged at the coverage.
-    const bool fine = near.index >= 0;
-    if (fine && near.distance2 <= coverage * coverage) continue;
-    const Evidence e = fine ? fineEvidence[k] : evidence[k];
-    const float within = fine ? coverage : tolerance;
-    if (e != Evidence::Matched && e != Evidence::Vacated) continue;
-    if (e == Evidence::Matched) {
-      const PointIndex::Neighbour seen = otherPoints.nearestWithin(p, within);
+    if (index.nearestWithin(p, tolerance).index >= 0) continue;
+    if (evidence[k] == Evidence::Matched) {
+      const PointIndex::Neighbour seen = otherPoints.nearestWithin(p, tolerance);
       if (seen.index >= 0) {
         const Eigen::Vector3f q = otherCloud[static_cast<std::size_t>(seen.index)].getVector3fMap();
-        const PointIndex::Neighbour movedNear = index.nearestWithin(q, within);
-        if (movedNear.index >= 0 && movedNear.distance2 < seen.distance2) continue;
+        const PointIndex::Neighbour moved = index.nearestWithin(q, tolerance);
+        if (moved.index >= 0 && moved.distance2 < seen.distance2) continue;
       }
     }
     ++swept.observed;
-    swept.vacated += e == Evidence::Vacated;
+    swept.vacated += evidence[k] == Evidence::Vacated;
   }
   return swept;
 }

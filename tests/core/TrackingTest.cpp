@@ -89,46 +89,16 @@ TEST(Tracking, APlaceLeftCountsAsSeenStillOnlyWhereStandingExplainsWhatIsSeenThe
 
   Cloud standing;
   const Indices standingFace = addFace(standing, 10.f, -1.f, 0.f);
-  const SweptPoints still = sweptPoints(a, face, matched, matched, face, shift, tolerance, tolerance,
-                                        standing, PointIndex(standing, standingFace));
+  const SweptPoints still =
+      sweptPoints(a, face, matched, face, shift, tolerance, standing, PointIndex(standing, standingFace));
   EXPECT_EQ(still.observed, static_cast<int>(face.size()));
   EXPECT_EQ(still.vacated, 0);
 
   Cloud moved;
   const Indices movedFace = addFace(moved, 10.2f, -1.f, 0.f);
-  const SweptPoints itself = sweptPoints(a, face, matched, matched, face, shift, tolerance, tolerance, moved,
-                                         PointIndex(moved, movedFace));
+  const SweptPoints itself =
+      sweptPoints(a, face, matched, face, shift, tolerance, moved, PointIndex(moved, movedFace));
   EXPECT_EQ(itself.observed, 0);
-}
-
-// A face 1.8 m wide slid 0.25 m along itself, less than the match tolerance: at the tolerance it
-// left no place, but beyond two samples (0.12 m) it left a strip 0.15 m wide at its trailing
-// end. The evidence there is the finer one: seen through where nothing of the other frame is
-// within the coverage; places matched only at the tolerance say nothing.
-TEST(Tracking, AFaceSlidingAlongItselfLessThanTheToleranceLeavesPlacesBeyondTheCoverage) {
-  Cloud a;
-  const Indices face = addFace(a, 10.f, -1.f, 0.f);
-  const Eigen::Vector3f shift(0.f, 0.25f, 0.f);
-  constexpr float tolerance = 0.3f, coverage = 0.12f;
-  Cloud moved;
-  const Indices movedFace = addFace(moved, 10.f, -1.f, 0.f);
-  for (int i : movedFace) moved[static_cast<std::size_t>(i)].y += 0.25f;
-  const PointIndex otherPoints(moved, movedFace);
-  const std::vector<Evidence> matched(face.size(), Evidence::Matched);
-  std::vector<Evidence> fine;
-  for (int i : face)
-    fine.push_back(
-        otherPoints.nearestWithin(a[static_cast<std::size_t>(i)].getVector3fMap(), coverage).index >= 0
-            ? Evidence::Matched
-            : Evidence::Vacated);
-
-  EXPECT_EQ(
-      sweptPoints(a, face, matched, fine, face, shift, tolerance, tolerance, moved, otherPoints).observed, 0);
-  const SweptPoints left =
-      sweptPoints(a, face, matched, fine, face, shift, coverage, tolerance, moved, otherPoints);
-  const int strip = 3 * 21;  // the columns at y = -0.9, -0.85 and -0.8, 21 rows each
-  EXPECT_EQ(left.observed, strip);
-  EXPECT_EQ(left.vacated, strip);
 }
 
 // A car's rear cut in two by the clustering: its rear window 0.6 m behind its bumper, the top of
@@ -155,14 +125,12 @@ TEST(Tracking, APlaceFilledByAPartMovingWithTheClusterIsNoSignItStayed) {
             ? Evidence::Matched
             : Evidence::Vacated);
 
-  const SweptPoints alone =
-      sweptPoints(a, window, evidence, evidence, window, shift, tolerance, tolerance, b, otherPoints);
+  const SweptPoints alone = sweptPoints(a, window, evidence, window, shift, tolerance, b, otherPoints);
   EXPECT_EQ(alone.observed, static_cast<int>(window.size()));
   EXPECT_LT(alone.vacated, alone.observed * 3 / 4);
   Indices carried = window;
   carried.insert(carried.end(), bumper.begin(), bumper.end());
-  const SweptPoints together =
-      sweptPoints(a, window, evidence, evidence, carried, shift, tolerance, tolerance, b, otherPoints);
+  const SweptPoints together = sweptPoints(a, window, evidence, carried, shift, tolerance, b, otherPoints);
   EXPECT_GT(together.observed, 0);
   EXPECT_EQ(together.vacated, together.observed);
 }
