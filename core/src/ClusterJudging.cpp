@@ -22,6 +22,34 @@ std::vector<Evidence> membersEvidence(const Indices& members, const std::vector<
   return out;
 }
 
+// The evidence of each member's place as the other frame gives it within `coverage` (finer than
+// the match tolerance), for the places a shift of `shift` leaves by less than the tolerance: a
+// place matched with no return of the other frame that near is judged along the other frame's
+// rays (seen through, hidden or unobserved), and gives none where seen there only along them (as
+// in sweptEvidencePerPoint in Pipeline.cpp).
+std::vector<Evidence> fineEvidence(const FrameStages& self, const FrameStages& other, const Indices& members,
+                                   std::vector<Evidence> evidence, float coverage, float shift,
+                                   const PipelineParams& params) {
+  if (coverage >= params.change.visibility.match_tolerance || shift <= coverage || !other.image)
+    return evidence;
+  Indices query;
+  std::vector<std::size_t> at;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    if (evidence[k] != Evidence::Matched) continue;
+    const Eigen::Vector3f p = (*self.judged)[static_cast<std::size_t>(members[k])].getVector3fMap();
+    if (other.image->hasPointWithin(p, coverage)) continue;
+    query.push_back(members[k]);
+    at.push_back(k);
+  }
+  if (query.empty()) return evidence;
+  const std::vector<Evidence> judged =
+      visibilityEvidence(*self.judged, query, std::vector<char>(query.size(), 0), *other.image, params.change,
+                         self.judgedSensors, self.image.get());
+  for (std::size_t q = 0; q < at.size(); ++q)
+    evidence[at[q]] = judged[q] == Evidence::Matched ? Evidence::NotJudged : judged[q];
+  return evidence;
+}
+
 // The track of a part split from cluster k (see splitByMotion), in place of k's.
 struct PartTrack {
   int partner = -1;       // cluster of the other frame, -1 for none
@@ -93,28 +121,6 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
     e.reverse_error = (translation + reverse.translation).head<2>().norm();
     e.reverse_aligned_share = reverse.inlier_share;
   }
-  // The places its registered translation left, and where its partner's did: the evidence was
-  // taken through the same B-to-A transform, so the translation to test is the registered one,
-  // background included.
-  const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
-  e.registered_shift = translation.head<2>().norm();
-  const SweptPoints left = sweptPoints(*fs.judged, c.indices, membersEvidence(c.indices, sweptEvidenceOf),
-                                       carriedWith(self, k, c.indices, translation, params), translation,
-                                       tolerance, *other.frame.judged, *other.frame.restIndex);
-  e.swept_observed = left.observed;
-  e.swept_vacated = left.vacated;
-  // (Where a split part's partner arrived is not asked: the partner may hold more than the part.)
-  if (e.mutual && !part) {
-    const ClusterTrack& partnerTrack = other.tracks[static_cast<std::size_t>(track.partner)];
-    const Indices& partner = other.clusters[static_cast<std::size_t>(track.partner)];
-    const SweptPoints arrived =
-        sweptPoints(*other.frame.judged, partner, membersEvidence(partner, otherSweptEvidenceOf),
-                    carriedWith(other, static_cast<std::size_t>(track.partner), partner,
-                                partnerTrack.motion.translation, params),
-                    partnerTrack.motion.translation, tolerance, *fs.judged, *fs.restIndex);
-    e.arrival_observed = arrived.observed;
-    e.arrival_vacated = arrived.vacated;
-  }
   // The smallest measurable shift: the sample spacing at the cluster's range (for a slice one or
   // two scan lines tall, whose place on the object changes with the viewpoint, the line
   // spacing), the registration noise of the scene, and twice the background's own shift (a
@@ -128,6 +134,40 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
       std::max(range * resolution.azimuth_rad, c.max.z() - c.min.z() < 2 * lineSpacing ? lineSpacing : 0.0);
   const double noise = std::max(params.decision.motion.noise_factor * background.spread,
                                 2 * static_cast<double>(background.shift.norm()));
+  // The places its registered translation left, and where its partner's did: the evidence was
+  // taken through the same B-to-A transform, so the translation to test is the registered one,
+  // background included. A face's motion along itself is seen only there (see decideCluster), and
+  // one sliding less than the match tolerance still leaves its trailing samples: for a face, a
+  // place counts as left beyond two samples along the scan line (or the noise).
+  const auto tolerance = static_cast<float>(params.change.visibility.match_tolerance);
+  const float coverage =
+      e.face_normal.isZero()
+          ? tolerance
+          : std::min(tolerance, static_cast<float>(std::max(noise, 2 * range * resolution.azimuth_rad)));
+  e.registered_shift = translation.head<2>().norm();
+  const auto placesLeft = [&](const ClusterSet& from, const ClusterSet& onto, std::size_t j,
+                              const Indices& members, const std::vector<Evidence>& evidenceOf,
+                              const Eigen::Vector3f& shift) {
+    const std::vector<Evidence> evidence = membersEvidence(members, evidenceOf);
+    const Eigen::Vector3f normal(e.face_normal.x(), e.face_normal.y(), 0.f);
+    const Eigen::Vector3f slide = shift - shift.dot(normal) * normal;  // along the face
+    return sweptPoints(
+        *from.frame.judged, members, evidence,
+        fineEvidence(from.frame, onto.frame, members, evidence, coverage, slide.norm(), params),
+        carriedWith(from, j, members, shift, params), shift, slide, coverage, tolerance, *onto.frame.judged,
+        *onto.frame.restIndex);
+  };
+  const SweptPoints left = placesLeft(self, other, k, c.indices, sweptEvidenceOf, translation);
+  e.swept_observed = left.observed;
+  e.swept_vacated = left.vacated;
+  // (Where a split part's partner arrived is not asked: the partner may hold more than the part.)
+  if (e.mutual && !part) {
+    const auto partner = static_cast<std::size_t>(track.partner);
+    const SweptPoints arrived = placesLeft(other, self, partner, other.clusters[partner],
+                                           otherSweptEvidenceOf, other.tracks[partner].motion.translation);
+    e.arrival_observed = arrived.observed;
+    e.arrival_vacated = arrived.vacated;
+  }
   e.min_shift = std::max(noise, sampleSpacing);
   e.min_shift_along = std::max(noise, range * resolution.azimuth_rad);
   return e;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include "dor/core/PointIndex.hpp"
 
@@ -419,34 +420,47 @@ Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const s
 }
 
 SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
-                        const Indices& carried, const Eigen::Vector3f& translation, float tolerance,
-                        const Cloud& otherCloud, const PointIndex& otherPoints) {
+                        const std::vector<Evidence>& fineEvidence, const Indices& carried,
+                        const Eigen::Vector3f& translation, const Eigen::Vector3f& slide, float coverage,
+                        float tolerance, const Cloud& otherCloud, const PointIndex& otherPoints) {
   SweptPoints swept;
-  if (translation.norm() <= tolerance) return swept;
-  Cloud moved;
-  moved.reserve(carried.size());
-  for (int i : carried) {
-    Point p = cloud[static_cast<std::size_t>(i)];
-    p.getVector3fMap() += translation;
-    moved.push_back(p);
-  }
+  const bool slides = coverage < tolerance && slide.norm() > coverage;
+  if (translation.norm() <= tolerance && !slides) return swept;
+  const auto movedBy = [&](const Eigen::Vector3f& shift) {
+    Cloud moved;
+    moved.reserve(carried.size());
+    for (int i : carried) {
+      Point p = cloud[static_cast<std::size_t>(i)];
+      p.getVector3fMap() += shift;
+      moved.push_back(p);
+    }
+    return moved;
+  };
   Indices all(carried.size());
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+  const Cloud moved = movedBy(translation);
   const PointIndex index(moved, all);
+  const Cloud slid = slides ? movedBy(slide) : Cloud();
+  std::optional<PointIndex> slidIndex;
+  if (slides) slidIndex.emplace(slid, all);
   for (std::size_t k = 0; k < members.size(); ++k) {
-    if (evidence[k] != Evidence::Matched && evidence[k] != Evidence::Vacated) continue;
     const Eigen::Vector3f p = cloud[static_cast<std::size_t>(members[k])].getVector3fMap();
-    if (index.nearestWithin(p, tolerance).index >= 0) continue;
-    if (evidence[k] == Evidence::Matched) {
-      const PointIndex::Neighbour seen = otherPoints.nearestWithin(p, tolerance);
+    // Left by less than the tolerance: only the slide's trailing places, judged at the coverage.
+    const bool fine = index.nearestWithin(p, tolerance).index >= 0;
+    if (fine && (!slides || slidIndex->nearestWithin(p, coverage).index >= 0)) continue;
+    const Evidence e = fine ? fineEvidence[k] : evidence[k];
+    const float within = fine ? coverage : tolerance;
+    if (e != Evidence::Matched && e != Evidence::Vacated) continue;
+    if (e == Evidence::Matched) {
+      const PointIndex::Neighbour seen = otherPoints.nearestWithin(p, within);
       if (seen.index >= 0) {
         const Eigen::Vector3f q = otherCloud[static_cast<std::size_t>(seen.index)].getVector3fMap();
-        const PointIndex::Neighbour moved = index.nearestWithin(q, tolerance);
-        if (moved.index >= 0 && moved.distance2 < seen.distance2) continue;
+        const PointIndex::Neighbour movedNear = index.nearestWithin(q, within);
+        if (movedNear.index >= 0 && movedNear.distance2 < seen.distance2) continue;
       }
     }
     ++swept.observed;
-    swept.vacated += evidence[k] == Evidence::Vacated;
+    swept.vacated += e == Evidence::Vacated;
   }
   return swept;
 }

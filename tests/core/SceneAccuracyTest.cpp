@@ -241,6 +241,19 @@ TEST(GeneratedScenes, ASparseSensorsCarAheadIsSeenGoneFromItsPlace) {
       30);
 }
 
+// A cyclist crossing 27 m ahead, seen from its side, rides 0.35 m along itself in 0.1 s: its own
+// points cannot show that motion (aperture), only the places it left and where it arrived. At
+// the match tolerance (0.3 m) it left one place, too few to count; beyond two samples (8 cm
+// there) it left a strip the other frame sees through.
+TEST(GeneratedScenes, ACrossingCyclistSeenFromItsSideIsConfirmedByTheStripItLeftAtATenthOfASecond) {
+  for (const auto& [sensor, seed] :
+       {std::pair<const char*, std::uint32_t>{"hdl-64e", 2}, {"hdl-64e", 3}, {"os1-128", 2}}) {
+    const auto [removed, points] = removedInScenario("cyclists", seed, sensor, 0.1, "cyclist-crossing");
+    ASSERT_GT(points, 50) << sensor << " seed " << seed;
+    EXPECT_GT(removed, 0.9) << sensor << " seed " << seed;  // 0 with the places left at the tolerance
+  }
+}
+
 // Walkers two abreast 1.2 m apart move 0.36 m in 0.3 s, little more than the match tolerance:
 // of the places a pair left and where it arrived, 24 of 54 hold in the other frame a point of
 // the same pair a little short of where the registration put it. Such a point, nearer the moved

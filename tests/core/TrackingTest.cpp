@@ -20,6 +20,18 @@ Indices addFace(Cloud& cloud, float x, float bottom, float top) {
   return members;
 }
 
+// Per member: Matched where the other frame has a point within `distance`, else seen through.
+std::vector<Evidence> matchedWithin(const Cloud& cloud, const Indices& members, const PointIndex& otherPoints,
+                                    float distance) {
+  std::vector<Evidence> evidence;
+  for (int i : members)
+    evidence.push_back(
+        otherPoints.nearestWithin(cloud[static_cast<std::size_t>(i)].getVector3fMap(), distance).index >= 0
+            ? Evidence::Matched
+            : Evidence::Vacated);
+  return evidence;
+}
+
 }  // namespace
 
 // A car following the ego, 1.9 m nearer in B: its bumper face of A reached the windscreen face of
@@ -89,16 +101,62 @@ TEST(Tracking, APlaceLeftCountsAsSeenStillOnlyWhereStandingExplainsWhatIsSeenThe
 
   Cloud standing;
   const Indices standingFace = addFace(standing, 10.f, -1.f, 0.f);
-  const SweptPoints still =
-      sweptPoints(a, face, matched, face, shift, tolerance, standing, PointIndex(standing, standingFace));
+  const SweptPoints still = sweptPoints(a, face, matched, matched, face, shift, shift, tolerance, tolerance,
+                                        standing, PointIndex(standing, standingFace));
   EXPECT_EQ(still.observed, static_cast<int>(face.size()));
   EXPECT_EQ(still.vacated, 0);
 
   Cloud moved;
   const Indices movedFace = addFace(moved, 10.2f, -1.f, 0.f);
-  const SweptPoints itself =
-      sweptPoints(a, face, matched, face, shift, tolerance, moved, PointIndex(moved, movedFace));
+  const SweptPoints itself = sweptPoints(a, face, matched, matched, face, shift, shift, tolerance, tolerance,
+                                         moved, PointIndex(moved, movedFace));
   EXPECT_EQ(itself.observed, 0);
+}
+
+// A face 1.8 m wide slid 0.25 m along itself, less than the match tolerance: at the tolerance it
+// left no place, but beyond two samples (0.12 m) it left a strip 0.15 m wide at its trailing
+// end. The evidence there is the finer one: seen through where nothing of the other frame is
+// within the coverage; places matched only at the tolerance say nothing.
+TEST(Tracking, AFaceSlidingAlongItselfLessThanTheToleranceLeavesPlacesBeyondTheCoverage) {
+  Cloud a;
+  const Indices face = addFace(a, 10.f, -1.f, 0.f);
+  const Eigen::Vector3f shift(0.f, 0.25f, 0.f);
+  constexpr float tolerance = 0.3f, coverage = 0.12f;
+  Cloud moved;
+  const Indices movedFace = addFace(moved, 10.f, -1.f, 0.f);
+  for (int i : movedFace) moved[static_cast<std::size_t>(i)].y += 0.25f;
+  const PointIndex otherPoints(moved, movedFace);
+  const std::vector<Evidence> matched(face.size(), Evidence::Matched);
+  const std::vector<Evidence> fine = matchedWithin(a, face, otherPoints, coverage);
+
+  EXPECT_EQ(sweptPoints(a, face, matched, fine, face, shift, shift, tolerance, tolerance, moved, otherPoints)
+                .observed,
+            0);
+  const SweptPoints left =
+      sweptPoints(a, face, matched, fine, face, shift, shift, coverage, tolerance, moved, otherPoints);
+  const int strip = 3 * 21;  // the columns at y = -0.9, -0.85 and -0.8, 21 rows each
+  EXPECT_EQ(left.observed, strip);
+  EXPECT_EQ(left.vacated, strip);
+}
+
+// A face 0.15 m nearer in the other frame, across itself: its own points show that motion, and
+// no place is left by a slide along it, however fine the coverage (a walker seen from the front
+// 11 cm on in 0.1 s: its places, within the coverage of where its sparse lines fell in the other
+// frame or not, counted as seen still and kept it).
+TEST(Tracking, AFaceMovingAcrossItselfLessThanTheToleranceLeavesNoPlace) {
+  Cloud a;
+  const Indices face = addFace(a, 10.f, -1.f, 0.f);
+  const Eigen::Vector3f shift(-0.15f, 0.f, 0.f);
+  constexpr float tolerance = 0.3f, coverage = 0.12f;
+  Cloud moved;
+  const Indices movedFace = addFace(moved, 9.85f, -1.f, 0.f);
+  const PointIndex otherPoints(moved, movedFace);
+  const std::vector<Evidence> matched(face.size(), Evidence::Matched);
+  const std::vector<Evidence> fine = matchedWithin(a, face, otherPoints, coverage);
+  const Eigen::Vector3f slide = Eigen::Vector3f::Zero();  // none along the face
+  EXPECT_EQ(sweptPoints(a, face, matched, fine, face, shift, slide, coverage, tolerance, moved, otherPoints)
+                .observed,
+            0);
 }
 
 // A car's rear cut in two by the clustering: its rear window 0.6 m behind its bumper, the top of
@@ -117,20 +175,16 @@ TEST(Tracking, APlaceFilledByAPartMovingWithTheClusterIsNoSignItStayed) {
   restB.insert(restB.end(), bumperB.begin(), bumperB.end());
   const PointIndex otherPoints(b, restB);
   constexpr float tolerance = 0.3f;
-  // Matched where the other frame has a point within the tolerance, else seen through.
-  std::vector<Evidence> evidence;
-  for (int i : window)
-    evidence.push_back(
-        otherPoints.nearestWithin(a[static_cast<std::size_t>(i)].getVector3fMap(), tolerance).index >= 0
-            ? Evidence::Matched
-            : Evidence::Vacated);
+  const std::vector<Evidence> evidence = matchedWithin(a, window, otherPoints, tolerance);
 
-  const SweptPoints alone = sweptPoints(a, window, evidence, window, shift, tolerance, b, otherPoints);
+  const SweptPoints alone =
+      sweptPoints(a, window, evidence, evidence, window, shift, shift, tolerance, tolerance, b, otherPoints);
   EXPECT_EQ(alone.observed, static_cast<int>(window.size()));
   EXPECT_LT(alone.vacated, alone.observed * 3 / 4);
   Indices carried = window;
   carried.insert(carried.end(), bumper.begin(), bumper.end());
-  const SweptPoints together = sweptPoints(a, window, evidence, carried, shift, tolerance, b, otherPoints);
+  const SweptPoints together =
+      sweptPoints(a, window, evidence, evidence, carried, shift, shift, tolerance, tolerance, b, otherPoints);
   EXPECT_GT(together.observed, 0);
   EXPECT_EQ(together.vacated, together.observed);
 }

@@ -119,7 +119,7 @@ Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const s
                                      double scale);
 
 // The points of a cluster that its tracked translation leaves behind (no point of `carried`, the
-// cluster and what moves with it, moved by it, within `tolerance`), counted by their evidence
+// cluster and what moves with it, moved by it, within `coverage`), counted by their evidence
 // from the other frame. When the cluster really moved, the other frame saw through those places
 // (vacated); when the registration slid (a wall seen over different lengths), it still sees them
 // (matched).
@@ -127,12 +127,17 @@ struct SweptPoints {
   int observed = 0;  // matched or vacated
   int vacated = 0;
 };
-// `evidence` holds one entry per member; only its matched and vacated entries count. A matched
-// place counts only where the nearest point of the other frame there (`otherPoints`, of
-// `otherCloud`) is nearer the place than the moved `carried` points: one nearer them is the object
-// itself, seen a little short of where the registration put it, no sign that it stayed.
+// `evidence` holds one entry per member, as judged at the match `tolerance`. A face sliding along
+// itself by less than that still leaves its trailing samples: with `coverage` below the
+// tolerance, the places that `slide` (the translation's part along the face) leaves beyond the
+// coverage count too, by `fineEvidence` (as judged at the coverage). Only matched and vacated
+// entries count. A matched place counts only where the nearest point of the other frame
+// there (`otherPoints`, of `otherCloud`) is nearer the place than the moved `carried` points: one
+// nearer them is the object itself, seen a little short of where the registration put it, no sign
+// that it stayed.
 SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
-                        const Indices& carried, const Eigen::Vector3f& translation, float tolerance,
-                        const Cloud& otherCloud, const PointIndex& otherPoints);
+                        const std::vector<Evidence>& fineEvidence, const Indices& carried,
+                        const Eigen::Vector3f& translation, const Eigen::Vector3f& slide, float coverage,
+                        float tolerance, const Cloud& otherCloud, const PointIndex& otherPoints);
 
 }  // namespace dor
