@@ -23,15 +23,13 @@ std::vector<Evidence> membersEvidence(const Indices& members, const std::vector<
 }
 
 // The evidence of each member's place as the other frame gives it within `coverage` (finer than
-// the match tolerance), for the places a shift of `shift` leaves by less than the tolerance: a
-// place matched with no return of the other frame that near is judged along the other frame's
-// rays (seen through, hidden or unobserved), and gives none where seen there only along them (as
-// in sweptEvidencePerPoint in Pipeline.cpp).
+// the match tolerance): a place matched with no return of the other frame that near is judged
+// along the other frame's rays (seen through, hidden or unobserved), and gives none where seen
+// there only along them (as in sweptEvidencePerPoint in Pipeline.cpp).
 std::vector<Evidence> fineEvidence(const FrameStages& self, const FrameStages& other, const Indices& members,
-                                   std::vector<Evidence> evidence, float coverage, float shift,
+                                   std::vector<Evidence> evidence, float coverage,
                                    const PipelineParams& params) {
-  if (coverage >= params.change.visibility.match_tolerance || shift <= coverage || !other.image)
-    return evidence;
+  if (!other.image) return evidence;
   Indices query;
   std::vector<std::size_t> at;
   for (std::size_t k = 0; k < members.size(); ++k) {
@@ -151,11 +149,13 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
     const std::vector<Evidence> evidence = membersEvidence(members, evidenceOf);
     const Eigen::Vector3f normal(e.face_normal.x(), e.face_normal.y(), 0.f);
     const Eigen::Vector3f slide = shift - shift.dot(normal) * normal;  // along the face
-    return sweptPoints(
-        *from.frame.judged, members, evidence,
-        fineEvidence(from.frame, onto.frame, members, evidence, coverage, slide.norm(), params),
-        carriedWith(from, j, members, shift, params), shift, slide, coverage, tolerance, *onto.frame.judged,
-        *onto.frame.restIndex);
+    const bool slideLeavesPlaces = coverage < tolerance && slide.norm() > coverage;
+    return sweptPoints(*from.frame.judged, members, evidence,
+                       slideLeavesPlaces
+                           ? fineEvidence(from.frame, onto.frame, members, evidence, coverage, params)
+                           : std::vector<Evidence>(),
+                       carriedWith(from, j, members, shift, params), shift, slide, coverage, tolerance,
+                       *onto.frame.judged, *onto.frame.restIndex);
   };
   const SweptPoints left = placesLeft(self, other, k, c.indices, sweptEvidenceOf, translation);
   e.swept_observed = left.observed;

@@ -424,7 +424,7 @@ SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::v
                         const Eigen::Vector3f& translation, const Eigen::Vector3f& slide, float coverage,
                         float tolerance, const Cloud& otherCloud, const PointIndex& otherPoints) {
   SweptPoints swept;
-  const bool slides = coverage < tolerance && slide.norm() > coverage;
+  const bool slides = !fineEvidence.empty();
   if (translation.norm() <= tolerance && !slides) return swept;
   const auto movedBy = [&](const Eigen::Vector3f& shift) {
     Cloud moved;

@@ -101,14 +101,14 @@ TEST(Tracking, APlaceLeftCountsAsSeenStillOnlyWhereStandingExplainsWhatIsSeenThe
 
   Cloud standing;
   const Indices standingFace = addFace(standing, 10.f, -1.f, 0.f);
-  const SweptPoints still = sweptPoints(a, face, matched, matched, face, shift, shift, tolerance, tolerance,
+  const SweptPoints still = sweptPoints(a, face, matched, {}, face, shift, shift, tolerance, tolerance,
                                         standing, PointIndex(standing, standingFace));
   EXPECT_EQ(still.observed, static_cast<int>(face.size()));
   EXPECT_EQ(still.vacated, 0);
 
   Cloud moved;
   const Indices movedFace = addFace(moved, 10.2f, -1.f, 0.f);
-  const SweptPoints itself = sweptPoints(a, face, matched, matched, face, shift, shift, tolerance, tolerance,
+  const SweptPoints itself = sweptPoints(a, face, matched, {}, face, shift, shift, tolerance, tolerance,
                                          moved, PointIndex(moved, movedFace));
   EXPECT_EQ(itself.observed, 0);
 }
@@ -129,7 +129,7 @@ TEST(Tracking, AFaceSlidingAlongItselfLessThanTheToleranceLeavesPlacesBeyondTheC
   const std::vector<Evidence> matched(face.size(), Evidence::Matched);
   const std::vector<Evidence> fine = matchedWithin(a, face, otherPoints, coverage);
 
-  EXPECT_EQ(sweptPoints(a, face, matched, fine, face, shift, shift, tolerance, tolerance, moved, otherPoints)
+  EXPECT_EQ(sweptPoints(a, face, matched, {}, face, shift, shift, tolerance, tolerance, moved, otherPoints)
                 .observed,
             0);
   const SweptPoints left =
@@ -178,13 +178,13 @@ TEST(Tracking, APlaceFilledByAPartMovingWithTheClusterIsNoSignItStayed) {
   const std::vector<Evidence> evidence = matchedWithin(a, window, otherPoints, tolerance);
 
   const SweptPoints alone =
-      sweptPoints(a, window, evidence, evidence, window, shift, shift, tolerance, tolerance, b, otherPoints);
+      sweptPoints(a, window, evidence, {}, window, shift, shift, tolerance, tolerance, b, otherPoints);
   EXPECT_EQ(alone.observed, static_cast<int>(window.size()));
   EXPECT_LT(alone.vacated, alone.observed * 3 / 4);
   Indices carried = window;
   carried.insert(carried.end(), bumper.begin(), bumper.end());
   const SweptPoints together =
-      sweptPoints(a, window, evidence, evidence, carried, shift, shift, tolerance, tolerance, b, otherPoints);
+      sweptPoints(a, window, evidence, {}, carried, shift, shift, tolerance, tolerance, b, otherPoints);
   EXPECT_GT(together.observed, 0);
   EXPECT_EQ(together.vacated, together.observed);
 }

@@ -128,9 +128,10 @@ struct SweptPoints {
   int vacated = 0;
 };
 // `evidence` holds one entry per member, as judged at the match `tolerance`. A face sliding along
-// itself by less than that still leaves its trailing samples: with `coverage` below the
-// tolerance, the places that `slide` (the translation's part along the face) leaves beyond the
-// coverage count too, by `fineEvidence` (as judged at the coverage). Only matched and vacated
+// itself by less than that still leaves its trailing samples: where the caller found that `slide`
+// (the translation's part along the face) leaves places beyond `coverage` (below the tolerance),
+// it gives `fineEvidence`, one entry per member as judged at the coverage, and those places count
+// too; an empty `fineEvidence` asks only about the tolerance. Only matched and vacated
 // entries count. A matched place counts only where the nearest point of the other frame
 // there (`otherPoints`, of `otherCloud`) is nearer the place than the moved `carried` points: one
 // nearer them is the object itself, seen a little short of where the registration put it, no sign
