@@ -30,7 +30,7 @@ struct FrameStages {
   FrameSensors judgedSensors;
   std::vector<Eigen::Vector4f> judgedPlanes;
   std::vector<ScanResolution> resolution;  // per sensor, what the change stage used (estimate or parameters)
-  std::shared_ptr<const SensorImages> image;  // of `judged`'s inliers: what the other frame is judged against
+  std::shared_ptr<const SensorImages> image;  // of `judged`'s returns: what the other frame is judged against
   std::vector<char> matched;       // per point of `ground.rest`: the other frame has one within the tolerance
   std::vector<Evidence> evidence;  // per point of `ground.rest`, by position
   std::shared_ptr<const PointIndex> restIndex;  // of `judged`'s `ground.rest`: nearest-point questions

@@ -300,9 +300,10 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       f->judgedSensors = f->sensors;
       f->judgedPlanes = f->ground.planes;
     }
+    // Of every return, the outliers too: the ray stopped there whether or not the point is judged.
+    // Without them a thin pole the outlier filter dropped in one frame looks seen through from the other.
     auto imageOf = [&](const FrameStages& f) {
-      return std::make_shared<const SensorImages>(*f.judged, f.outliers.inliers, f.judgedSensors,
-                                                  f.resolution);
+      return std::make_shared<const SensorImages>(*f.judged, f.finite, f.judgedSensors, f.resolution);
     };
     // Each frame against the other: the two halves touch disjoint outputs, so they run side by side.
     auto judge = [&](FrameStages& self, const FrameStages& other) {

@@ -267,6 +267,18 @@ TEST(GeneratedScenes, AWalkersPlaceSeenFilledByTheWalkerItselfIsNoSignItStayed) 
   }
 }
 
+// On an OS1-128, 0.5 s apart, a lamp post 43 m away and a building 62 m away are sparse in B:
+// the outlier filter drops all 29 of the post's points there and 277 of the building's. An image
+// of B's inliers alone had nothing on their rays, so A's post and building looked seen through and
+// were removed; the rays stopped there all the same.
+TEST(GeneratedScenes, WhatTheOutlierFilterDroppedInOneFrameIsNotSeenThroughFromTheOther) {
+  for (const char* object : {"lamp-post-4", "building-19"}) {
+    const auto [removed, points] = removedInScenario("leading-slower", 3, "os1-128", 0.5, object);
+    ASSERT_GT(points, 40) << object;
+    EXPECT_LT(removed, 0.05) << object;  // 0.96 and 0.32 while B's outliers were left out of its image
+  }
+}
+
 // A car 11 m ahead of the dual rig, 0.55 m farther on in B: its bumper and its rear window are two
 // clusters 0.6 m apart (the top of its body between them too grazing for the rig's lines), each
 // tracked with the car's motion. B's bumper fills the places low on A's rear window; counted as
