@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <optional>
 
 #include "dor/core/PointIndex.hpp"
 
@@ -426,36 +425,25 @@ SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::v
   SweptPoints swept;
   const bool slides = !fineEvidence.empty();
   if (translation.norm() <= tolerance && !slides) return swept;
-  const auto movedBy = [&](const Eigen::Vector3f& shift) {
-    Cloud moved;
-    moved.reserve(carried.size());
-    for (int i : carried) {
-      Point p = cloud[static_cast<std::size_t>(i)];
-      p.getVector3fMap() += shift;
-      moved.push_back(p);
-    }
-    return moved;
+  // The carried points where they are, asked about a place moved back by the shift: the same as
+  // asking the moved points about the place.
+  const PointIndex index(cloud, carried);
+  const auto nearMoved = [&](const Eigen::Vector3f& q, const Eigen::Vector3f& shift, float within) {
+    return index.nearestWithin(q - shift, within);
   };
-  Indices all(carried.size());
-  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
-  const Cloud moved = movedBy(translation);
-  const PointIndex index(moved, all);
-  const Cloud slid = slides ? movedBy(slide) : Cloud();
-  std::optional<PointIndex> slidIndex;
-  if (slides) slidIndex.emplace(slid, all);
   for (std::size_t k = 0; k < members.size(); ++k) {
     const Eigen::Vector3f p = cloud[static_cast<std::size_t>(members[k])].getVector3fMap();
     // Left by less than the tolerance: only the slide's trailing places, judged at the coverage.
-    const bool fine = index.nearestWithin(p, tolerance).index >= 0;
-    if (fine && (!slides || slidIndex->nearestWithin(p, coverage).index >= 0)) continue;
-    const Evidence e = fine ? fineEvidence[k] : evidence[k];
-    const float within = fine ? coverage : tolerance;
+    const bool withinTolerance = nearMoved(p, translation, tolerance).index >= 0;
+    if (withinTolerance && (!slides || nearMoved(p, slide, coverage).index >= 0)) continue;
+    const Evidence e = withinTolerance ? fineEvidence[k] : evidence[k];
+    const float within = withinTolerance ? coverage : tolerance;
     if (e != Evidence::Matched && e != Evidence::Vacated) continue;
     if (e == Evidence::Matched) {
       const PointIndex::Neighbour seen = otherPoints.nearestWithin(p, within);
       if (seen.index >= 0) {
         const Eigen::Vector3f q = otherCloud[static_cast<std::size_t>(seen.index)].getVector3fMap();
-        const PointIndex::Neighbour movedNear = index.nearestWithin(q, within);
+        const PointIndex::Neighbour movedNear = nearMoved(q, translation, within);
         if (movedNear.index >= 0 && movedNear.distance2 < seen.distance2) continue;
       }
     }
