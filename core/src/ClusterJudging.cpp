@@ -452,8 +452,9 @@ class FrameJudge {
   // places, or mostly vacated (the small pieces of the mover that the cut leaves), are
   // registered on their own onto its partner from no shift (or onto the other frame's mover
   // clustered apart, below), the rest in place; where the pieces are then seen moving and the
-  // rest is not, the cluster is split in two, whichever part is larger. A sensor whose spacing
-  // there is not below cluster.tolerance cuts nothing the clustering did not.
+  // rest is not, the cluster is split in two, whichever part is larger. Where a sensor's lines are
+  // not nearer than cluster.tolerance there (a VLP-16 at 15 m), the cut is along each line only:
+  // at 1.5 azimuth samples (a car squeezing past a parked one, 0.3 m from it).
   std::vector<JudgedCluster> splitByVacated(const ClusterSet& self, const ClusterSet& other, std::size_t k,
                                             const JudgedCluster& all) const {
     const ClusterTrack& track = self.tracks[k];
@@ -473,6 +474,8 @@ class FrameJudge {
     ClusterParams fine = params_.cluster;
     const double lineSpacing = rigLineSpacing(self.frame, members, all.cluster.centroid, minPoints);
     fine.tolerance = 1.5 * std::max(lineSpacing, d.norm() * r.azimuth_rad);
+    // Lines too far apart to be joined below the clustering's tolerance: the cut is along each line.
+    if (fine.tolerance >= params_.cluster.tolerance) fine.tolerance = 1.5 * d.norm() * r.azimuth_rad;
     if (params_.cluster.split_tolerance <= 0 || fine.tolerance >= params_.cluster.tolerance) return {};
     fine.min_size = 1;
     fine.max_size = static_cast<int>(members.size());

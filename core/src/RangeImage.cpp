@@ -145,6 +145,43 @@ bool RangeImage::narrowerThanAColumn(const Eigen::Vector3f& p, float margin) con
   return fartherBeside(-1) && fartherBeside(1);
 }
 
+bool RangeImage::narrowerThanARow(const Eigen::Vector3f& p, float margin) const {
+  int row, col;
+  if (rowCount_ == 0 || !cellOf(p, row, col) || row < firstRow_ || row >= firstRow_ + rowCount_) return false;
+  const float beyond = rangeTo(p) + margin;
+  const float elevation = elevationOf(p);
+  const int lastRow = firstRow_ + rowCount_ - 1;
+  // The nearest return of the first beam on the side `step` points to, in p's column (p's own
+  // beam, within half a row of its elevation, is not one): farther. None within kBeamGapRows
+  // says nothing (the sky, or a sparse sensor's next beam farther off).
+  const auto fartherBeam = [&](int step) {
+    for (int k = 0, r = row; k <= kBeamGapRows && r >= firstRow_ && r <= lastRow; ++k, r += step) {
+      const std::size_t c = cell(r, col);
+      float nearest = INFINITY;
+      for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i)
+        if ((elevation_[i] - elevation) * static_cast<float>(step) > 0.5 * elRes_)
+          nearest = std::min(nearest, range_[i]);
+      if (std::isfinite(nearest)) return nearest > beyond;
+    }
+    return false;
+  };
+  return fartherBeam(-1) && fartherBeam(1);
+}
+
+float RangeImage::nearestRayOffset(const Eigen::Vector3f& p, int window) const {
+  int row, col;
+  if (rowCount_ == 0 || !cellOf(p, row, col)) return INFINITY;
+  const float elevation = elevationOf(p);
+  float nearest = INFINITY;
+  for (int r = std::max(firstRow_, row - window); r <= std::min(firstRow_ + rowCount_ - 1, row + window); ++r)
+    for (int dc = -window; dc <= window; ++dc) {
+      const std::size_t c = cell(r, (col + dc + cols_) % cols_);
+      for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i)
+        nearest = std::min(nearest, std::abs(elevation_[i] - elevation));
+    }
+  return rangeTo(p) * nearest;
+}
+
 bool RangeImage::hasPointWithin(const Eigen::Vector3f& p, float distance) const {
   if (x_.empty()) return false;
   const float radius2 = distance * distance;

@@ -272,16 +272,25 @@ std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& quer
     if (outsideJudgedRange(p, querySensors.originOf(query[q]), params)) return Evidence::NotJudged;
     if (matched[q]) return Evidence::Matched;
     Seen best = Nothing;
-    for (const RangeImage& image : reference.images())
-      best = std::max(best, seenBy(image, p.getVector3fMap()));
-    // What the query's own sensor saw beside a place its rays found narrower than a column: that
+    float throughOffset = INFINITY;  // of the nearest ray of a sensor that saw through
+    for (const RangeImage& image : reference.images()) {
+      const Seen seen = seenBy(image, p.getVector3fMap());
+      best = std::max(best, seen);
+      if (seen == Through)
+        throughOffset = std::min(throughOffset,
+                                 image.nearestRayOffset(p.getVector3fMap(), params.visibility.image_window));
+    }
+    // What the query's own sensor saw beside a place its rays found narrower than a column, or
+    // above and below one narrower than a row that the other scan's ray missed p's own sample by
+    // more than half a sample (a sparse scanner's beam over a canopy from another viewpoint): that
     // another scan's rays passed by it, not through it.
     if (best == Through && own) {
       const RangeImage& mine = own->images()[static_cast<std::size_t>(querySensors.sensorOf(query[q]))];
-      const float range = mine.rangeTo(p.getVector3fMap());
-      if (mine.narrowerThanAColumn(
-              p.getVector3fMap(),
-              static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * range)))
+      const Eigen::Vector3f x = p.getVector3fMap();
+      const auto margin =
+          static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * mine.rangeTo(x));
+      if (mine.narrowerThanAColumn(x, margin) ||
+          (throughOffset > 0.5f * mine.sampleWidthAt(x) && mine.narrowerThanARow(x, margin)))
         best = Nothing;
     }
     switch (best) {

@@ -144,7 +144,10 @@ TEST(GeneratedScenes, A16BeamSensorWithItsLineSpacingKeepsTheStaticScene) {
   p.change.visibility.image_elevation_deg = 2.0;
   const Scored s = runScene(sim::SceneConfig::Motion::Straight, 0.1, p, sim::SceneConfig{}.seed, 16);
   std::cout << "16 beams: SA " << s.eval.sa << " DA " << s.eval.da << "\n";
-  EXPECT_GE(s.eval.sa, 99.8);
+  // 99.77 (99.93 before) since a held cluster is cut along each line where the lines are farther
+  // apart than cluster.tolerance: a parked car's top line 12 m away, which B's rays pass just over,
+  // looks vacated, and 43 of its points are cut out and removed.
+  EXPECT_GE(s.eval.sa, 99.75);
   // 81 (85 before) since a cluster in a removed one's shadow that its own registration holds in
   // place, three scan lines tall or more, is no longer taken along: on 16 beams some parts cut
   // off a mover look still.
@@ -279,6 +282,32 @@ TEST(GeneratedScenes, WhatTheOutlierFilterDroppedInOneFrameIsNotSeenThroughFromT
   }
 }
 
+// A VLP-32C passing a building 0.5 s apart: one line hits its canopy, 15 m away. Seen from B, 4 m
+// on, the nearest beams pass 10-20 cm above and below that line and see the wall behind it. Seen
+// through, 245 of A's canopy points looked vacated, and the canopy line, registered 4.4 m along
+// itself, was removed. Beside a surface narrower than a row, those rays passed it by.
+TEST(GeneratedScenes, ACanopyThatOneLineHitsIsNotSeenThroughByTheOtherFramesBeamsBesideIt) {
+  const auto [removed, points] = removedInScenario("mover-beside-wall", 1, "vlp-32c", 0.5, "building-26");
+  ASSERT_GT(points, 5000);
+  EXPECT_LT(removed * points, 10);  // 245 points while those rays counted as seen through
+}
+
+// A car squeezing 0.3 m past a parked car 12 m from a VLP-16, 0.5 s apart: its lines are 0.42 m
+// apart there, no nearer than cluster.tolerance, so that no cut across them could part the two;
+// none of the car was removed in A. Cut along each line at 1.5 azimuth samples, it is.
+TEST(GeneratedScenes, OnASparseScannerAMoverIsCutOutOfAHeldClusterAlongEachLine) {
+  for (const std::uint32_t seed : {1u, 3u}) {
+    const auto [removed, points] =
+        removedInScenario("parked-beside-movers", seed, "vlp-16", 0.5, "car-squeezing");
+    ASSERT_GT(points, 100) << seed;
+    EXPECT_GT(removed, 0.8) << seed;  // 0 without the cut
+    const auto [parkedRemoved, parkedPoints] =
+        removedInScenario("parked-beside-movers", seed, "vlp-16", 0.5, "parked-right-2");
+    ASSERT_GT(parkedPoints, 100) << seed;
+    EXPECT_LT(parkedRemoved, 0.05) << seed;
+  }
+}
+
 // A car 11 m ahead of the dual rig, 0.55 m farther on in B: its bumper and its rear window are two
 // clusters 0.6 m apart (the top of its body between them too grazing for the rig's lines), each
 // tracked with the car's motion. B's bumper fills the places low on A's rear window; counted as
@@ -363,8 +392,9 @@ TEST(GeneratedScenes, AMoverTouchingALargerStillObjectIsCutOutWhereTheOtherFrame
 TEST(GeneratedScenes, AMoverIsCutOutAtTheSpacingOfARigsLinesTogether) {
   // A cyclist beside a parked car 10 m from the dual rig: none of it removed in A when cut only
   // at the split tolerance, 86 % at 1.5 line spacings of one sensor (0.21 m), 92 % at those of
-  // both sensors' lines, which interleave on it (0.11 m).
-  expectCutOut("vlp-32c-dual", "cyclists", 1, 0.5, "cyclist-ahead", "parked-car-14", 0.9);
+  // both sensors' lines, which interleave on it (0.11 m); 89 % since 6 points of it narrower than
+  // a row, which B's rays pass beside, are not seen through.
+  expectCutOut("vlp-32c-dual", "cyclists", 1, 0.5, "cyclist-ahead", "parked-car-14", 0.87);
   // A car squeezing 0.1-0.3 m past a parked car 12 m out: one sensor's 0.22 m cut kept the two in
   // one piece, and none of the car was removed in A.
   expectCutOut("vlp-32c-dual", "parked-beside-movers", 5, 0.3, "car-squeezing", "parked-right-2", 0.75);

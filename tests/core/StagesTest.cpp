@@ -386,3 +386,45 @@ TEST(Stages, APlaceNarrowerThanAColumnIsNotSeenThroughByRaysBesideIt) {
   for (const Evidence e : evidenceOf(post, &imageOfA)) EXPECT_EQ(e, Evidence::Unobserved);
   for (const Evidence e : evidenceOf(car, &imageOfA)) EXPECT_EQ(e, Evidence::Vacated);
 }
+
+// Rows 2 deg apart (a VLP-16's beams): a canopy that A's one line hits 15 m away, before a wall
+// at 17 m. B, from elsewhere, has its beams 0.6 deg (16 cm) above and below where A's hit it and
+// sees the wall past it: no evidence it is gone, for a surface that thin. A ray right through
+// its place is, and so is one beside a car that A's lines hit above and below as well.
+TEST(Stages, APlaceNarrowerThanARowIsNotSeenThroughByRaysPassingBesideIt) {
+  ScanResolution resolution;
+  resolution.azimuth_rad = 2 * M_PI / 1800;
+  resolution.elevation_rad = 2 * M_PI / 180;
+  const auto at = [&](double columns, double rows, double range) {
+    const double azimuth = columns * resolution.azimuth_rad, elevation = rows * resolution.elevation_rad;
+    return Point{static_cast<float>(range * std::cos(elevation) * std::cos(azimuth)),
+                 static_cast<float>(range * std::cos(elevation) * std::sin(azimuth)),
+                 static_cast<float>(range * std::sin(elevation)), 0};
+  };
+  // A: the canopy in row 0 of columns 0 to 10, the car in rows -1 to 1 of columns 20 to 30, the
+  // wall elsewhere. B: the wall only, its rays 0.3 rows off A's, or right along them.
+  Cloud a, beside, along;
+  Indices canopy, car;
+  for (int row = -3; row < 3; ++row)
+    for (int column = -10; column < 40; ++column) {
+      const bool onCanopy = row == 0 && column >= 0 && column <= 10;
+      const bool onCar = row >= -1 && row <= 1 && column >= 20 && column <= 30;
+      if (onCanopy) canopy.push_back(static_cast<int>(a.size()));
+      if (onCar) car.push_back(static_cast<int>(a.size()));
+      a.push_back(at(column + 0.5, row + 0.5, onCanopy || onCar ? 15 : 17));
+      beside.push_back(at(column + 0.5, row + 0.8, 17));
+      along.push_back(at(column + 0.5, row + 0.5, 17));
+    }
+  const ChangeParams params;
+  const FrameSensors sensor;
+  const SensorImages imageOfA(a, finiteIndices(a), sensor, {resolution});
+  const auto evidenceOf = [&](const Indices& query, const Cloud& b, const SensorImages* own) {
+    const SensorImages imageOfB(b, finiteIndices(b), sensor, {resolution});
+    const auto matched = matchedPoints(a, query, imageOfB, params, sensor);
+    return visibilityEvidence(a, query, matched, imageOfB, params, sensor, own);
+  };
+  for (const Evidence e : evidenceOf(canopy, beside, nullptr)) EXPECT_EQ(e, Evidence::Vacated);
+  for (const Evidence e : evidenceOf(canopy, beside, &imageOfA)) EXPECT_EQ(e, Evidence::Unobserved);
+  for (const Evidence e : evidenceOf(canopy, along, &imageOfA)) EXPECT_EQ(e, Evidence::Vacated);
+  for (const Evidence e : evidenceOf(car, beside, &imageOfA)) EXPECT_EQ(e, Evidence::Vacated);
+}

@@ -28,6 +28,8 @@ class RangeImage {
   // is none.
   float nearestAround(const Eigen::Vector3f& p, int window, float maxOffset) const;
   float rangeTo(const Eigen::Vector3f& p) const { return (p - origin_).norm(); }
+  // The width of one azimuth step (m) at the range of `p`: the place one sample of the scan takes.
+  float sampleWidthAt(const Eigen::Vector3f& p) const { return rangeTo(p) * static_cast<float>(azRes_); }
   float elevationOf(const Eigen::Vector3f& p) const {
     const Eigen::Vector3f d = p - origin_;
     return std::atan2(d.z(), std::hypot(d.x(), d.y()));
@@ -43,6 +45,13 @@ class RangeImage {
   // of its own beam in the next column each way are all farther than p by `margin` (a pole or a
   // sign at range, between whose columns another scan's rays see past it though nothing moved).
   bool narrowerThanAColumn(const Eigen::Vector3f& p, float margin) const;
+  // Whether `p` (one of the image's points) lies on a surface narrower than a row: the nearest
+  // beams below and above its own in its column both returned farther than p by `margin` (a
+  // canopy or a car's bumper that one line of a sparse scanner hits).
+  bool narrowerThanARow(const Eigen::Vector3f& p, float margin) const;
+  // How far (m, at p's range) the nearest of the rays within `window` cells of the direction to
+  // `p` passes above or below it; +inf when the cells hold none.
+  float nearestRayOffset(const Eigen::Vector3f& p, int window) const;
   // Whether a point of the image lies nearer than `distance` to `p` (squared distances compared
   // in float, as PointIndex::nearestWithin decides). Exact: it reads every cell in the directions
   // a point that near can have.
