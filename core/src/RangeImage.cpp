@@ -71,6 +71,31 @@ bool RangeImage::cellOf(const Eigen::Vector3f& p, int& row, int& col) const {
   return true;
 }
 
+template <class F>
+void RangeImage::forEachAround(int row, int col, int window, F&& f) const {
+  for (int r = std::max(firstRow_, row - window); r <= std::min(firstRow_ + rowCount_ - 1, row + window); ++r)
+    for (int dc = -window; dc <= window; ++dc) {
+      const std::size_t c = cell(r, (col + dc + cols_) % cols_);
+      for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) f(i);
+    }
+}
+
+template <class Accept>
+bool RangeImage::nearestOfFirstRowOnSide(int row, int col, int window, int step, float& range,
+                                         float& elevation, Accept&& accept) const {
+  const int lastRow = firstRow_ + rowCount_ - 1;
+  for (int k = 0, r = row; k <= kBeamGapRows && r >= firstRow_ && r <= lastRow; ++k, r += step) {
+    range = INFINITY;
+    for (int dc = -window; dc <= window; ++dc) {
+      const std::size_t c = cell(r, (col + dc + cols_) % cols_);
+      for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i)
+        if (accept(k, elevation_[i]) && range_[i] < range) range = range_[i], elevation = elevation_[i];
+    }
+    if (std::isfinite(range)) return true;
+  }
+  return false;
+}
+
 float RangeImage::nearestAround(const Eigen::Vector3f& p, int window, float maxOffset) const {
   int row, col;
   if (rowCount_ == 0 || !cellOf(p, row, col)) return INFINITY;
@@ -79,40 +104,23 @@ float RangeImage::nearestAround(const Eigen::Vector3f& p, int window, float maxO
   const float reach = range > maxOffset ? static_cast<float>(std::asin(maxOffset / range) + kAngleSlack)
                                         : static_cast<float>(M_PI);
   float nearest = INFINITY;
-  for (int r = std::max(firstRow_, row - window); r <= std::min(firstRow_ + rowCount_ - 1, row + window); ++r)
-    for (int dc = -window; dc <= window; ++dc) {
-      const std::size_t c = cell(r, (col + dc + cols_) % cols_);
-      // Only returns whose rays pass within maxOffset of p: a sparse scanner's next beam (2 deg
-      // on, 0.8 m off at 23 m) saw another place.
-      for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i)
-        if (std::abs(elevation_[i] - elevation) <= reach) nearest = std::min(nearest, range_[i]);
-    }
+  // Only returns whose rays pass within maxOffset of p: a sparse scanner's next beam (2 deg on,
+  // 0.8 m off at 23 m) saw another place.
+  forEachAround(row, col, window, [&](std::uint32_t i) {
+    if (std::abs(elevation_[i] - elevation) <= reach) nearest = std::min(nearest, range_[i]);
+  });
   return nearest;
 }
 
 float RangeImage::rangeBetweenBeams(const Eigen::Vector3f& p, int window) const {
   int row, col;
   if (rowCount_ == 0 || !cellOf(p, row, col)) return INFINITY;
-  const int lastRow = firstRow_ + rowCount_ - 1;
   const float pElevation = elevationOf(p);
-  // The nearest return of the first row holding one on the side `step` points to (p's own row
-  // holds both sides, told apart by elevation): its range and elevation; false when none within
-  // kBeamGapRows.
+  // p's own row holds both sides, told apart by elevation.
   const auto nearestBeam = [&](int step, float& range, float& elevation) {
-    for (int k = 0, r = row; k <= kBeamGapRows && r >= firstRow_ && r <= lastRow; ++k, r += step) {
-      range = INFINITY;
-      for (int dc = -window; dc <= window; ++dc) {
-        const std::size_t c = cell(r, (col + dc + cols_) % cols_);
-        for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i) {
-          const float qElevation = elevation_[i];
-          if (k == 0 && (step < 0) != (qElevation <= pElevation)) continue;
-          const float qRange = range_[i];
-          if (qRange < range) range = qRange, elevation = qElevation;
-        }
-      }
-      if (std::isfinite(range)) return true;
-    }
-    return false;
+    return nearestOfFirstRowOnSide(row, col, window, step, range, elevation, [&](int k, float qElevation) {
+      return k > 0 || (step < 0) == (qElevation <= pElevation);
+    });
   };
   float below, belowElevation = 0, above, aboveElevation = 0;
   const bool hasBelow = nearestBeam(-1, below, belowElevation);
@@ -150,20 +158,17 @@ bool RangeImage::narrowerThanARow(const Eigen::Vector3f& p, float margin) const 
   if (rowCount_ == 0 || !cellOf(p, row, col) || row < firstRow_ || row >= firstRow_ + rowCount_) return false;
   const float beyond = rangeTo(p) + margin;
   const float elevation = elevationOf(p);
-  const int lastRow = firstRow_ + rowCount_ - 1;
   // The nearest return of the first beam on the side `step` points to, in p's column (p's own
   // beam, within half a row of its elevation, is not one): farther. None within kBeamGapRows
   // says nothing (the sky, or a sparse sensor's next beam farther off).
   const auto fartherBeam = [&](int step) {
-    for (int k = 0, r = row; k <= kBeamGapRows && r >= firstRow_ && r <= lastRow; ++k, r += step) {
-      const std::size_t c = cell(r, col);
-      float nearest = INFINITY;
-      for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i)
-        if ((elevation_[i] - elevation) * static_cast<float>(step) > 0.5 * elRes_)
-          nearest = std::min(nearest, range_[i]);
-      if (std::isfinite(nearest)) return nearest > beyond;
-    }
-    return false;
+    float nearest = INFINITY, nearestElevation = 0;
+    return nearestOfFirstRowOnSide(row, col, 0, step, nearest, nearestElevation,
+                                   [&](int, float qElevation) {
+                                     return (qElevation - elevation) * static_cast<float>(step) >
+                                            0.5 * elRes_;
+                                   }) &&
+           nearest > beyond;
   };
   return fartherBeam(-1) && fartherBeam(1);
 }
@@ -173,12 +178,8 @@ float RangeImage::nearestRayOffset(const Eigen::Vector3f& p, int window) const {
   if (rowCount_ == 0 || !cellOf(p, row, col)) return INFINITY;
   const float elevation = elevationOf(p);
   float nearest = INFINITY;
-  for (int r = std::max(firstRow_, row - window); r <= std::min(firstRow_ + rowCount_ - 1, row + window); ++r)
-    for (int dc = -window; dc <= window; ++dc) {
-      const std::size_t c = cell(r, (col + dc + cols_) % cols_);
-      for (std::uint32_t i = cellStart_[c]; i < cellStart_[c + 1]; ++i)
-        nearest = std::min(nearest, std::abs(elevation_[i] - elevation));
-    }
+  forEachAround(row, col, window,
+                [&](std::uint32_t i) { nearest = std::min(nearest, std::abs(elevation_[i] - elevation)); });
   return rangeTo(p) * nearest;
 }
 

@@ -272,14 +272,8 @@ std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& quer
     if (outsideJudgedRange(p, querySensors.originOf(query[q]), params)) return Evidence::NotJudged;
     if (matched[q]) return Evidence::Matched;
     Seen best = Nothing;
-    float throughOffset = INFINITY;  // of the nearest ray of a sensor that saw through
-    for (const RangeImage& image : reference.images()) {
-      const Seen seen = seenBy(image, p.getVector3fMap());
-      best = std::max(best, seen);
-      if (seen == Through)
-        throughOffset = std::min(throughOffset,
-                                 image.nearestRayOffset(p.getVector3fMap(), params.visibility.image_window));
-    }
+    for (const RangeImage& image : reference.images())
+      best = std::max(best, seenBy(image, p.getVector3fMap()));
     // What the query's own sensor saw beside a place its rays found narrower than a column, or
     // above and below one narrower than a row that the other scan's ray missed p's own sample by
     // more than half a sample (a sparse scanner's beam over a canopy from another viewpoint): that
@@ -289,8 +283,17 @@ std::vector<Evidence> visibilityEvidence(const Cloud& cloud, const Indices& quer
       const Eigen::Vector3f x = p.getVector3fMap();
       const auto margin =
           static_cast<float>(params.visibility.margin + params.visibility.margin_per_m * mine.rangeTo(x));
+      // Of the nearest ray of a sensor that saw through; asked only of the rare places narrower
+      // than a row.
+      const auto throughOffset = [&] {
+        float offset = INFINITY;
+        for (const RangeImage& image : reference.images())
+          if (seenBy(image, x) == Through)
+            offset = std::min(offset, image.nearestRayOffset(x, params.visibility.image_window));
+        return offset;
+      };
       if (mine.narrowerThanAColumn(x, margin) ||
-          (throughOffset > 0.5f * mine.sampleWidthAt(x) && mine.narrowerThanARow(x, margin)))
+          (mine.narrowerThanARow(x, margin) && throughOffset() > 0.5f * mine.sampleWidthAt(x)))
         best = Nothing;
     }
     switch (best) {

@@ -66,6 +66,16 @@ class RangeImage {
            static_cast<std::size_t>(col);
   }
 
+  // Calls f(i) for each return in the cells within `window` rows and columns of (row, col).
+  template <class F>
+  void forEachAround(int row, int col, int window, F&& f) const;
+  // The nearest of the returns that accept(k, elevation) takes, within `window` columns of col,
+  // in the first row holding one of the rows row, row + step, ... (k counts them): its range and
+  // elevation; false when none within kBeamGapRows rows.
+  template <class Accept>
+  bool nearestOfFirstRowOnSide(int row, int col, int window, int step, float& range, float& elevation,
+                               Accept&& accept) const;
+
   Eigen::Vector3f origin_;
   double azRes_, elRes_;
   int cols_ = 0, sphereRows_ = 0;         // over the whole sphere
