@@ -98,7 +98,7 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   e.tracked = partnerOf >= 0;
   if (!e.tracked) {
     const Eigen::Vector3f extent = c.max - c.min;
-    e.untracked = e.points < t.min_points ? "fewer than " + std::to_string(t.min_points) + " points"
+    e.untracked = e.points < self.min_points ? "fewer than " + std::to_string(self.min_points) + " points"
                   : extent.head<2>().maxCoeff() > t.max_extent
                       ? "larger than " + std::to_string(static_cast<int>(t.max_extent)) + " m"
                       : "no partner in the other frame";
@@ -249,10 +249,11 @@ class FrameJudge {
 
   std::vector<JudgedCluster> judgeAll() const {
     std::vector<JudgedCluster> judged;
-    const ClusterSet whole{self_, self_.clusters, self_.tracks},
-        otherWhole{other_, other_.clusters, other_.tracks};
-    const ClusterSet parts{self_, self_.parts, self_.partTracks},
-        otherParts{other_, other_.parts, other_.partTracks};
+    const TrackingParams& t = params_.change.tracking;
+    const ClusterSet whole{self_, self_.clusters, self_.tracks, t.min_points},
+        otherWhole{other_, other_.clusters, other_.tracks, t.min_points};
+    const ClusterSet parts{self_, self_.parts, self_.partTracks, t.min_part_points},
+        otherParts{other_, other_.parts, other_.partTracks, t.min_part_points};
     const auto partsOf = partsOfClusters(self_, self_.cloud->size());
     for (std::size_t k = 0; k < self_.clusters.size(); ++k) {
       JudgedCluster all = judge(whole, otherWhole, k);

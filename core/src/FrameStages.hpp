@@ -45,6 +45,7 @@ struct ClusterSet {
   const FrameStages& frame;
   const std::vector<Indices>& clusters;
   const std::vector<ClusterTrack>& tracks;
+  int min_points;  // tracked from this many points: tracking.min_points, or min_part_points for parts
 };
 
 }  // namespace dor

@@ -61,6 +61,7 @@ void visitParams(Params& p, Visitor&& v) {
   v("change.tracking", "max_speed", p.change.tracking.max_speed, 0, 200, "m/s");
   v("change.tracking", "default_gap", p.change.tracking.default_gap, 0.001, 10, "s");
   v("change.tracking", "min_points", p.change.tracking.min_points, 1, 1e7, "points");
+  v("change.tracking", "min_part_points", p.change.tracking.min_part_points, 1, 1e7, "points");
   v("change.tracking", "max_extent", p.change.tracking.max_extent, 0, 1000, "m");
   v("change.tracking", "min_thickness", p.change.tracking.min_thickness, 0, 10, "m");
   v("change.tracking", "registration_points", p.change.tracking.registration_points, 4, 10000, "points");

@@ -318,12 +318,15 @@ PipelineResult IncrementalPipeline::run(const PipelineParams& params, ProgressOb
       self.tracks =
           trackClusters({*self.judged, self.clusters, self.judgedSensors, self.resolution},
                         {*other.judged, other.clusters, other.judgedSensors, other.resolution}, maxShift, c);
-      self.partTracks =
-          c.visibility.enabled && !self.parts.empty()
-              ? trackClusters({*self.judged, self.parts, self.judgedSensors, self.resolution},
-                              {*other.judged, other.parts, other.judgedSensors, other.resolution}, maxShift,
-                              c)
-              : std::vector<ClusterTrack>{};
+      if (c.visibility.enabled && !self.parts.empty()) {
+        ChangeParams forParts = c;
+        forParts.tracking.min_points = c.tracking.min_part_points;
+        self.partTracks = trackClusters({*self.judged, self.parts, self.judgedSensors, self.resolution},
+                                        {*other.judged, other.parts, other.judgedSensors, other.resolution},
+                                        maxShift, forParts);
+      } else {
+        self.partTracks.clear();
+      }
     };
     auto judgeBoth = [&] {
       tbb::parallel_invoke([&] { judge(A, B); }, [&] { judge(B, A); });

@@ -482,7 +482,9 @@ TEST(GeneratedScenes, AMoverTouchingAParkedCarIsSplitFromItByItsMotion) {
 
 TEST(GeneratedScenes, AMoverMergedWithTheSameParkedCarInBothFramesIsSplitByItsMotion) {
   // The oncoming car's partner holds the parked car too: 0 removed when what stays was looked for
-  // only outside the partner.
+  // only outside the partner. 0 as well when parts are tracked from 16 points (as clusters are,
+  // change.tracking.min_points): a 17-point part of the parked car registers onto the moving car
+  // beside it, and the cluster is judged in its parts, none of the car's seen moving.
   expectSplitByMotion(4, 0.3, "car-oncoming-squeezing", 200, 0.8);
 }
 

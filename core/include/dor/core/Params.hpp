@@ -64,8 +64,12 @@ struct VisibilityParams {  // a point without a counterpart is looked up in the 
 struct TrackingParams {      // each cluster registered onto its partner in the other frame
   double max_speed = 40.0;   // m/s, farther clusters are not the same object, [0, 200]
   double default_gap = 0.1;  // s, time between the frames when they carry no timestamps, [0.001, 10]
-  int min_points = 20;       // points, smaller clusters are not tracked, [1, 1e7]
-  double max_extent = 15;    // m, larger clusters (facades) are not tracked, [0, 1000]
+  int min_points = 16;       // points, smaller clusters are not tracked, [1, 1e7]
+  // points, smaller parts of a cluster (cut at cluster.split_tolerance) are not tracked: a part
+  // seen moving cuts its cluster apart, and few points of a parked car's part register onto the
+  // moving car beside it, [1, 1e7]
+  int min_part_points = 20;
+  double max_extent = 15;  // m, larger clusters (facades) are not tracked, [0, 1000]
   // m, a cluster thinner than this (spread across its main horizontal axis) is a face: its
   // motion along itself counts only as far as the points it left behind confirm it, [0, 10]
   double min_thickness = 0.1;
