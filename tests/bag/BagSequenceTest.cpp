@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <string_view>
 
@@ -297,6 +298,71 @@ TEST(BagSequence, APoseMessageThatIsNotWhatItsTypeSaysIsRefusedNamingIt) {
   const auto count = errorOf([&] { openBagSequence(write(countPastTheEnd), "/points", "/tf"); });
   EXPECT_NE(count.find("/tf_static #0: cannot read (a field runs past the message's end)"), std::string::npos)
       << count;
+}
+
+// Found by fuzzing: a NaN in a pose message reached the scans' poses. Such transforms are refused
+// as tf2 refuses them, naming the message; a chain of finite ones that overflows is refused too.
+TEST(BagSequence, APoseThatIsNotARigidMotionIsRefusedNamingIt) {
+  TempDir dir("bag_pose_values");
+  const auto bagWithOdometry = [&](const geometry_msgs::Pose& second, const geometry_msgs::Transform& mount) {
+    const std::string path = (dir.path() / "poses.bag").string();
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    tf2_msgs::TFMessage fixed;
+    fixed.transforms.resize(1);
+    fixed.transforms[0].header.frame_id = "base_link";
+    fixed.transforms[0].child_frame_id = "velodyne";
+    fixed.transforms[0].transform = mount;
+    bag.write("/tf_static", ros::Time(test::kStartTime), fixed);
+    for (int i = 0; i < 2; ++i) {
+      const double stamp = test::kStartTime + 0.1 * i;
+      bag.write("/points", ros::Time(stamp), test::pointCloud(sequence().frames[0].frame, stamp, 0));
+      nav_msgs::Odometry odometry;
+      odometry.header.stamp = ros::Time(stamp);
+      odometry.header.frame_id = "odom";
+      odometry.child_frame_id = "base_link";
+      odometry.pose.pose.orientation.w = 1;
+      if (i == 1) odometry.pose.pose = second;
+      bag.write("/odom", ros::Time(stamp), odometry);
+    }
+    bag.close();
+    return path;
+  };
+  geometry_msgs::Transform mount;
+  mount.rotation.w = 1;
+  geometry_msgs::Pose pose;
+  pose.orientation.w = 1;
+
+  geometry_msgs::Pose nan = pose;
+  nan.position.y = std::numeric_limits<double>::quiet_NaN();
+  const auto notFinite = errorOf([&] { openBagSequence(bagWithOdometry(nan, mount), "/points", "/odom"); });
+  EXPECT_NE(notFinite.find(": /odom: /odom #1: a transform that is not finite"), std::string::npos)
+      << notFinite;
+
+  geometry_msgs::Pose zero = pose;
+  zero.orientation.w = 0;
+  const auto noRotation = errorOf([&] { openBagSequence(bagWithOdometry(zero, mount), "/points", "/odom"); });
+  EXPECT_NE(noRotation.find("/odom #1: a rotation quaternion of norm 0, not 1"), std::string::npos)
+      << noRotation;
+
+  geometry_msgs::Transform infiniteMount = mount;
+  infiniteMount.rotation.x = std::numeric_limits<double>::infinity();
+  const auto mountError =
+      errorOf([&] { openBagSequence(bagWithOdometry(pose, infiniteMount), "/points", "/odom"); });
+  EXPECT_NE(mountError.find("/tf_static #0: a transform that is not finite"), std::string::npos)
+      << mountError;
+
+  geometry_msgs::Pose far = pose;
+  far.position.x = 1e308;
+  geometry_msgs::Transform farMount = mount;
+  farMount.translation.x = 1e308;
+  const auto path = bagWithOdometry(far, farMount);
+  const auto scans = openBagSequence(path, "/points", "/odom");
+  const auto overflow = errorOf([&] { scans->pose(1); });
+  EXPECT_EQ(overflow, path + " /points #1: its pose from /odom is not finite");
+  // Nearly a unit quaternion, as a float-rounded driver writes it, is a rotation.
+  geometry_msgs::Pose rounded = pose;
+  rounded.orientation.w = 1.004;
+  EXPECT_TRUE(openBagSequence(bagWithOdometry(rounded, mount), "/points", "/odom")->pose(1));
 }
 
 TEST(BagSequence, RejectsLayoutsItCannotReadNamingTheFields) {

@@ -9,6 +9,7 @@
 #include <boost/make_shared.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -58,18 +59,31 @@ std::string frameId(std::string id) {
   return id;
 }
 
-Eigen::Isometry3d isometry(double tx, double ty, double tz, double qw, double qx, double qy, double qz) {
+// A transform refused as tf2 refuses it (TF_NAN_INPUT, TF_DENORMALIZED_QUATERNION, with its
+// tolerance on the squared norm): a NaN would reach every point the pose moves, and a quaternion
+// far from unit length is no rotation. `where` names the message.
+template <class Translation>
+Eigen::Isometry3d isometry(const Translation& p, const geometry_msgs::Quaternion& r,
+                           const std::string& where) {
+  const Eigen::Vector3d translation(p.x, p.y, p.z);
+  const Eigen::Quaterniond rotation(r.w, r.x, r.y, r.z);
+  if (!translation.allFinite() || !rotation.coeffs().allFinite())
+    throw std::runtime_error(where + ": a transform that is not finite");
+  if (std::abs(rotation.squaredNorm() - 1) > 0.01) {
+    char norm[32];
+    std::snprintf(norm, sizeof(norm), "%.3g", rotation.norm());
+    throw std::runtime_error(where + ": a rotation quaternion of norm " + norm + ", not 1");
+  }
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
-  t.translation() = Eigen::Vector3d(tx, ty, tz);
+  t.linear() = rotation.normalized().toRotationMatrix();
+  t.translation() = translation;
   return t;
 }
 
-void addTransforms(PoseBuffer& buffer, const tf2_msgs::TFMessage& message, bool fixed) {
+void addTransforms(PoseBuffer& buffer, const tf2_msgs::TFMessage& message, bool fixed,
+                   const std::string& where) {
   for (const auto& t : message.transforms) {
-    const auto& r = t.transform.rotation;
-    const auto& p = t.transform.translation;
-    const auto childToParent = isometry(p.x, p.y, p.z, r.w, r.x, r.y, r.z);
+    const auto childToParent = isometry(t.transform.translation, t.transform.rotation, where);
     if (fixed)
       buffer.addStatic(frameId(t.header.frame_id), frameId(t.child_frame_id), childToParent);
     else
@@ -165,7 +179,7 @@ boost::shared_ptr<Message> readChecked(const rosbag::MessageInstance& m, void (*
 class BagScans final : public ScanSequence {
  public:
   BagScans(const std::string& file, const std::string& topic, const std::string& poseTopic)
-      : file_(file), topic_(topic) {
+      : file_(file), topic_(topic), poseTopic_(poseTopic) {
     openBag(bag_, file);
     const auto topics = topicsOf(bag_);
     const auto info =
@@ -206,6 +220,9 @@ class BagScans final : public ScanSequence {
     const std::string& frame = poses_->has(h.frame) ? h.frame : odometryChild_;
     const auto pose = poses_->poseOf(frame, h.stamp);
     if (!pose) return std::nullopt;
+    // Each transform is finite, but a chain of them can still overflow.
+    if (!pose->matrix().allFinite())
+      throw std::runtime_error(where(i) + ": its pose from " + poseTopic_ + " is not finite");
     return pose->matrix();
   }
 
@@ -264,18 +281,17 @@ class BagScans final : public ScanSequence {
         const std::string where = m.getTopic() + " #" + std::to_string(read[m.getTopic()]++);
         if (m.getTopic() == kTfStatic && m.getDataType() == kTf) {
           addTransforms(*poses_, *readChecked<tf2_msgs::TFMessage>(m, walkTfMessage, where),
-                        poseTopic != kTfStatic);
+                        poseTopic != kTfStatic, where);
         } else if (m.getTopic() != poseTopic) {
           continue;
         } else if (m.getDataType() == kOdometry) {
           const auto odometry = readChecked<nav_msgs::Odometry>(m, walkOdometry, where);
-          const auto& p = odometry->pose.pose.position;
-          const auto& q = odometry->pose.pose.orientation;
+          const auto& pose = odometry->pose.pose;
           odometryChild_ = frameId(odometry->child_frame_id);
           poses_->addSample(frameId(odometry->header.frame_id), odometryChild_,
-                            odometry->header.stamp.toSec(), isometry(p.x, p.y, p.z, q.w, q.x, q.y, q.z));
+                            odometry->header.stamp.toSec(), isometry(pose.position, pose.orientation, where));
         } else if (m.getDataType() == kTf) {
-          addTransforms(*poses_, *readChecked<tf2_msgs::TFMessage>(m, walkTfMessage, where), false);
+          addTransforms(*poses_, *readChecked<tf2_msgs::TFMessage>(m, walkTfMessage, where), false, where);
         }
       }
     } catch (const std::exception& e) {
@@ -283,7 +299,7 @@ class BagScans final : public ScanSequence {
     }
   }
 
-  std::string file_, topic_;
+  std::string file_, topic_, poseTopic_;
   rosbag::Bag bag_;
   std::vector<rosbag::MessageInstance> messages_;  // the scans, in bag order
   mutable std::vector<std::optional<Header>> headers_;
