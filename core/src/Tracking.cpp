@@ -330,6 +330,9 @@ void reconcileTracks(const ClusteredFrame& a, const ClusteredFrame& b, std::vect
     }
     if (!beatsStaying(bestShare, bestRmse, stillShare, stillRmse, t.min_gain))
       bestForward = stillForward, bestBackward = stillBackward;
+    // Where each registration settles from no shift stays as it was: the transform's error.
+    bestForward.settled = aTracks[k].motion.settled;
+    bestBackward.settled = bTracks[j].motion.settled;
     aTracks[k].motion = bestForward;
     bTracks[j].motion = bestBackward;
   });

@@ -224,8 +224,15 @@ TEST(Tracking, ASlowMoverFoundOneWayIsReconciledOnItsMotion) {
   tracksB[0].motion = registerClusterFrom(frameB, clustersB[0], a, clustersA[0],
                                           Eigen::Vector3f(-shift, 0, 0), params.tracking);
   ASSERT_NEAR(tracksB[0].motion.translation.x(), -shift, 0.02f);
+  // Where each registration settled from no shift, which the transform's correction reads.
+  tracksA[0].motion.settled = Eigen::Vector3f(0.2f, 0.1f, 0.f);
+  tracksB[0].motion.settled = Eigen::Vector3f(-0.25f, 0.f, 0.f);
 
   reconcileTracks(frameA, frameB, tracksA, tracksB, params, /*mutualPairsHold=*/true);
   EXPECT_NEAR(tracksA[0].motion.translation.x(), shift, 0.02f);
   EXPECT_NEAR(tracksB[0].motion.translation.x(), -shift, 0.02f);
+  // The reconciled motion replaces the tracked one but not where each registration settled: once
+  // lost, it read as no shift, and each static pair reconciled so voted against correcting.
+  EXPECT_EQ(tracksA[0].motion.settled, Eigen::Vector3f(0.2f, 0.1f, 0.f));
+  EXPECT_EQ(tracksB[0].motion.settled, Eigen::Vector3f(-0.25f, 0.f, 0.f));
 }
