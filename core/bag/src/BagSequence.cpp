@@ -59,9 +59,12 @@ std::string frameId(std::string id) {
   return id;
 }
 
-// A transform refused as tf2 refuses it (TF_NAN_INPUT, TF_DENORMALIZED_QUATERNION, with its
-// tolerance on the squared norm): a NaN would reach every point the pose moves, and a quaternion
-// far from unit length is no rotation. `where` names the message.
+// tf2's tolerance for a rotation quaternion's squared norm (TF_DENORMALIZED_QUATERNION).
+constexpr double kQuaternionSquaredNormTolerance = 0.01;
+
+// A transform refused as tf2 refuses it (TF_NAN_INPUT, TF_DENORMALIZED_QUATERNION): a NaN would
+// reach every point the pose moves, and a quaternion far from unit length is no rotation. `where`
+// names the message.
 template <class Translation>
 Eigen::Isometry3d isometry(const Translation& p, const geometry_msgs::Quaternion& r,
                            const std::string& where) {
@@ -69,7 +72,7 @@ Eigen::Isometry3d isometry(const Translation& p, const geometry_msgs::Quaternion
   const Eigen::Quaterniond rotation(r.w, r.x, r.y, r.z);
   if (!translation.allFinite() || !rotation.coeffs().allFinite())
     throw std::runtime_error(where + ": a transform that is not finite");
-  if (std::abs(rotation.squaredNorm() - 1) > 0.01) {
+  if (std::abs(rotation.squaredNorm() - 1) > kQuaternionSquaredNormTolerance) {
     char norm[32];
     std::snprintf(norm, sizeof(norm), "%.3g", rotation.norm());
     throw std::runtime_error(where + ": a rotation quaternion of norm " + norm + ", not 1");

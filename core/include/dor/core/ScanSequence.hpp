@@ -25,7 +25,8 @@ class ScanSequence {
   Frame readScan(std::size_t i, std::size_t maxPoints = kDefaultMaxPoints) const {
     return read(i, maxPoints);
   }
-  // The sensor's pose in a world frame all scans share, when the source has one for scan i.
+  // The sensor's pose in a world frame all scans share, when the source has one for scan i; an
+  // error naming the scan when the source's pose is no rigid motion.
   virtual std::optional<Eigen::Matrix4d> pose(std::size_t i) const = 0;
   virtual std::optional<double> time(std::size_t i) const = 0;  // s
   // SemanticKITTI labels of scan i, when the source has ground truth for it.
