@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -145,7 +146,29 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
   e.registered_shift = translation.head<2>().norm();
   const auto placesLeft = [&](const ClusterSet& from, const ClusterSet& onto, std::size_t j,
                               const Indices& members, const std::vector<Evidence>& evidenceOf,
-                              const Eigen::Vector3f& shift) {
+                              const Eigen::Vector3f& shift, int partner) {
+    // A place the other frame sees held by a point of another object than the partner, one
+    // tracked standing (its shift against the background within the match tolerance), says what
+    // stood there stands, as far as that object's registration is trusted; not where the partner
+    // hides the place from the other frame's sensor (an approaching car's own body, seen behind
+    // it where its front was).
+    const bool ontoIsA = (&onto == &self) == fromA;
+    std::unique_ptr<SensorImages> partnerSeen;  // built at the first place asked about
+    const auto standsThere = [&](int i, const Eigen::Vector3f& place) {
+      const int holder = onto.clusterOf[static_cast<std::size_t>(i)];
+      if (holder < 0 || holder == partner) return 0.0;
+      const ClusterTrack& h = onto.tracks[static_cast<std::size_t>(holder)];
+      const Eigen::Vector3f towardsB =
+          ontoIsA ? h.motion.translation : Eigen::Vector3f(-h.motion.translation);
+      if (h.partner < 0 || (towardsB.head<2>() - background.shift).norm() > tolerance) return 0.0;
+      if (!partnerSeen)
+        partnerSeen = std::make_unique<SensorImages>(*onto.frame.judged,
+                                                     onto.clusters[static_cast<std::size_t>(partner)],
+                                                     onto.frame.judgedSensors, onto.frame.resolution);
+      for (const RangeImage& image : partnerSeen->images())
+        if (image.nearestAround(place, 1, tolerance) < image.rangeTo(place) - tolerance) return 0.0;
+      return alignmentTrust(h.motion.inlier_share, params.decision.motion);
+    };
     const std::vector<Evidence> evidence = membersEvidence(members, evidenceOf);
     const Eigen::Vector3f normal(e.face_normal.x(), e.face_normal.y(), 0.f);
     const Eigen::Vector3f slide = shift - shift.dot(normal) * normal;  // along the face
@@ -155,18 +178,21 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
                            ? fineEvidence(from.frame, onto.frame, members, evidence, coverage, params)
                            : std::vector<Evidence>(),
                        carriedWith(from, j, members, shift, params), shift, slide, coverage, tolerance,
-                       *onto.frame.judged, *onto.frame.restIndex);
+                       *onto.frame.judged, *onto.frame.restIndex, standsThere);
   };
-  const SweptPoints left = placesLeft(self, other, k, c.indices, sweptEvidenceOf, translation);
+  const SweptPoints left = placesLeft(self, other, k, c.indices, sweptEvidenceOf, translation, partnerOf);
   e.swept_observed = left.observed;
   e.swept_vacated = left.vacated;
+  e.swept_held = left.held;
   // (Where a split part's partner arrived is not asked: the partner may hold more than the part.)
   if (e.mutual && !part) {
     const auto partner = static_cast<std::size_t>(track.partner);
-    const SweptPoints arrived = placesLeft(other, self, partner, other.clusters[partner],
-                                           otherSweptEvidenceOf, other.tracks[partner].motion.translation);
+    const SweptPoints arrived =
+        placesLeft(other, self, partner, other.clusters[partner], otherSweptEvidenceOf,
+                   other.tracks[partner].motion.translation, static_cast<int>(k));
     e.arrival_observed = arrived.observed;
     e.arrival_vacated = arrived.vacated;
+    e.arrival_held = arrived.held;
   }
   e.min_shift = std::max(noise, sampleSpacing);
   e.min_shift_along = std::max(noise, range * resolution.azimuth_rad);
@@ -177,9 +203,7 @@ ClusterEvidence gatherEvidence(const Cluster& c, const ClusterSet& self, const C
 std::vector<std::vector<std::size_t>> partsOfClusters(const FrameStages& fs, std::size_t points) {
   std::vector<std::vector<std::size_t>> partsOf(fs.clusters.size());
   if (fs.parts.empty()) return partsOf;
-  std::vector<int> clusterOf(points, -1);
-  for (std::size_t k = 0; k < fs.clusters.size(); ++k)
-    for (int i : fs.clusters[k]) clusterOf[static_cast<std::size_t>(i)] = static_cast<int>(k);
+  const std::vector<int> clusterOf = clusterOfPoints(fs.clusters, points);
   // Parts refine clusters: a part lies in one cluster or, cut below cluster.min_size, in none.
   for (std::size_t p = 0; p < fs.parts.size(); ++p) {
     const int k = clusterOf[static_cast<std::size_t>(fs.parts[p].front())];
@@ -240,20 +264,19 @@ class FrameJudge {
         params_(in.params),
         self_(in.frames[static_cast<std::size_t>(f)]),
         other_(in.frames[static_cast<std::size_t>(1 - f)]),
-        tolerance_(static_cast<float>(in.params.change.visibility.match_tolerance)) {
-    // The other frame's cluster of each of its points (-1: none), for what a split part stays by.
-    otherClusterOf_.assign(other_.cloud->size(), -1);
-    for (std::size_t c = 0; c < other_.clusters.size(); ++c)
-      for (int i : other_.clusters[c]) otherClusterOf_[static_cast<std::size_t>(i)] = static_cast<int>(c);
-  }
+        tolerance_(static_cast<float>(in.params.change.visibility.match_tolerance)),
+        otherClusterOf_(clusterOfPoints(other_.clusters, other_.cloud->size())) {}
 
   std::vector<JudgedCluster> judgeAll() const {
     std::vector<JudgedCluster> judged;
     const TrackingParams& t = params_.change.tracking;
-    const ClusterSet whole{self_, self_.clusters, self_.tracks, t.min_points},
-        otherWhole{other_, other_.clusters, other_.tracks, t.min_points};
-    const ClusterSet parts{self_, self_.parts, self_.partTracks, t.min_part_points},
-        otherParts{other_, other_.parts, other_.partTracks, t.min_part_points};
+    const std::vector<int> selfClusterOf = clusterOfPoints(self_.clusters, self_.cloud->size());
+    const std::vector<int> selfPartOf = clusterOfPoints(self_.parts, self_.cloud->size());
+    const std::vector<int> otherPartOf = clusterOfPoints(other_.parts, other_.cloud->size());
+    const ClusterSet whole{self_, self_.clusters, self_.tracks, t.min_points, selfClusterOf},
+        otherWhole{other_, other_.clusters, other_.tracks, t.min_points, otherClusterOf_};
+    const ClusterSet parts{self_, self_.parts, self_.partTracks, t.min_part_points, selfPartOf},
+        otherParts{other_, other_.parts, other_.partTracks, t.min_part_points, otherPartOf};
     const auto partsOf = partsOfClusters(self_, self_.cloud->size());
     for (std::size_t k = 0; k < self_.clusters.size(); ++k) {
       JudgedCluster all = judge(whole, otherWhole, k);
@@ -572,8 +595,8 @@ class FrameJudge {
   const PipelineParams& params_;
   const FrameStages& self_;
   const FrameStages& other_;
-  float tolerance_;  // m, change.visibility.match_tolerance
-  std::vector<int> otherClusterOf_;
+  float tolerance_;                  // m, change.visibility.match_tolerance
+  std::vector<int> otherClusterOf_;  // the other frame's cluster of each of its points, -1: none
   mutable std::optional<OtherClusters> otherClusters_;  // see otherClusters
 };
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 namespace dor {
 namespace {
@@ -63,6 +64,10 @@ Cue vacatedCue(const ClusterEvidence& e, const EvidenceParams& p, bool trackedMo
   return cue;
 }
 
+double alignmentTrust(double share, const MotionParams& params) {
+  return ramp(share, params.min_aligned_share - 0.25, params.min_aligned_share);
+}
+
 ClusterDecision decideCluster(const ClusterEvidence& e, const DecisionParams& params) {
   ClusterDecision d;
   if (e.points < params.evidence.min_cluster_points) {
@@ -91,6 +96,22 @@ ClusterDecision decideCluster(const ClusterEvidence& e, const DecisionParams& pa
     swept.text = "of the places it left " + std::to_string(e.swept_vacated) + " of " +
                  std::to_string(e.swept_observed) + " seen empty, of where it arrived " +
                  std::to_string(e.arrival_vacated) + " of " + std::to_string(e.arrival_observed);
+    // A place held by another object, one standing, says the cluster stayed and its partner is
+    // another object that moved beside it: such places weigh against the seen-empty ones of
+    // their side alone, however many the other side has.
+    const double pooled = swept.vote;
+    for (const auto& [empty, held, side] :
+         {std::tuple<int, double, const char*>{e.swept_vacated, e.swept_held, "left"},
+          {e.arrival_vacated, e.arrival_held, "arrived at"}}) {
+      if (held <= 0) continue;
+      const double n = empty + held;
+      const double vote = clamp1((empty / n - 0.5) / 0.25);
+      if (vote >= pooled) continue;
+      swept.vote =
+          std::min(swept.vote, pooled + n / (n + params.evidence.min_cluster_points) * (vote - pooled));
+      swept.text += "; " + fixed(held, 0) + " of the places it " + side + " held by a standing object, " +
+                    std::to_string(empty) + " seen empty";
+    }
 
     // The tracked shift against the smallest measurable one. A face's motion along itself is
     // not seen in its own points (aperture): it counts as far as the swept places confirm it.
@@ -120,7 +141,7 @@ ClusterDecision decideCluster(const ClusterEvidence& e, const DecisionParams& pa
     // be out of the other's view, which lowers that way's share without making the motion doubtful.
     const double alignedShare =
         e.mutual ? std::max(e.aligned_share, e.reverse_aligned_share) : e.aligned_share;
-    const double aligned = ramp(alignedShare, m.min_aligned_share - 0.25, m.min_aligned_share);
+    const double aligned = alignmentTrust(alignedShare, m);
     // A registered translation beyond the match tolerance left places that were seen empty,
     // unless hidden; with none seen, the registration alone is not enough.
     const bool leaves = e.registered_shift > e.match_tolerance;

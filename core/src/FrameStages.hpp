@@ -46,6 +46,7 @@ struct ClusterSet {
   const std::vector<Indices>& clusters;
   const std::vector<ClusterTrack>& tracks;
   int min_points;  // tracked from this many points: tracking.min_points, or min_part_points for parts
+  const std::vector<int>& clusterOf;  // the cluster of each point of frame.judged, -1: none
 };
 
 }  // namespace dor

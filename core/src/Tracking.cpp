@@ -202,6 +202,13 @@ int nearestSimilarCluster(const std::vector<Indices>& clusters, const std::vecto
   return nearest;
 }
 
+std::vector<int> clusterOfPoints(const std::vector<Indices>& clusters, std::size_t points) {
+  std::vector<int> clusterOf(points, -1);
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    for (int i : clusters[k]) clusterOf[static_cast<std::size_t>(i)] = static_cast<int>(k);
+  return clusterOf;
+}
+
 std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const ClusteredFrame& other,
                                         double maxShift, const ChangeParams& params) {
   const TrackingParams& t = params.tracking;
@@ -213,9 +220,7 @@ std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const Cluste
   Indices clustered;
   for (const auto& c : other.clusters) clustered.insert(clustered.end(), c.begin(), c.end());
   const PointIndex index(other.cloud, clustered);
-  std::vector<int> clusterOf(other.cloud.size(), -1);
-  for (std::size_t j = 0; j < other.clusters.size(); ++j)
-    for (int i : other.clusters[j]) clusterOf[static_cast<std::size_t>(i)] = static_cast<int>(j);
+  const std::vector<int> clusterOf = clusterOfPoints(other.clusters, other.cloud.size());
   const auto tolerance = static_cast<float>(params.visibility.match_tolerance);
   // The cluster holding at least half of the members' points within the match tolerance.
   auto inPlacePartner = [&](const Indices& members) {
@@ -424,7 +429,8 @@ Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const s
 SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
                         const std::vector<Evidence>& fineEvidence, const Indices& carried,
                         const Eigen::Vector3f& translation, const Eigen::Vector3f& slide, float coverage,
-                        float tolerance, const Cloud& otherCloud, const PointIndex& otherPoints) {
+                        float tolerance, const Cloud& otherCloud, const PointIndex& otherPoints,
+                        const std::function<double(int, const Eigen::Vector3f&)>& standsThere) {
   SweptPoints swept;
   const bool slides = !fineEvidence.empty();
   if (translation.norm() <= tolerance && !slides) return swept;
@@ -448,6 +454,7 @@ SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::v
         const Eigen::Vector3f q = otherCloud[static_cast<std::size_t>(seen.index)].getVector3fMap();
         const PointIndex::Neighbour movedNear = nearMoved(q, translation, within);
         if (movedNear.index >= 0 && movedNear.distance2 < seen.distance2) continue;
+        swept.held += standsThere(seen.index, p);
       }
     }
     ++swept.observed;

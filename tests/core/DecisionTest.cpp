@@ -126,6 +126,35 @@ TEST(Decision, AShiftWhosePlacesAreStillSeenIsNotTrusted) {
   EXPECT_TRUE(says(d, "x0.00 as the swept places confirm it")) << d.reason;
 }
 
+// A parked car 7 m away registered onto the car overtaking it (5.4 m/s over 0.5 s): where it
+// went, nothing stood in A, but of the places it left none was seen empty and most are held in B
+// by a standing object, the car itself. Pooled, the swept places confirm the motion; held, the
+// places it left say it stayed.
+TEST(Decision, AParkedCarPairedWithTheCarPassingItIsKeptByThePlacesItLeft) {
+  ClusterEvidence e;
+  e.points = 1020;
+  e.observed = 502;
+  e.vacated = 0;
+  e.tracked = true;
+  e.gap = 0.5;
+  e.shift = {2.71f, 0.f};
+  e.registered_shift = 2.71;
+  e.aligned_share = 0.65;
+  e.mutual = true;
+  e.reverse_error = 0.03;
+  e.reverse_aligned_share = 0.86;
+  e.swept_observed = 502;
+  e.swept_vacated = 0;
+  e.arrival_observed = 861;
+  e.arrival_vacated = 858;
+  e.min_shift = 0.4;
+  EXPECT_TRUE(decideCluster(e, {}).dynamic);
+  e.swept_held = 463;
+  const auto d = decideCluster(e, {});
+  EXPECT_FALSE(d.dynamic) << d.reason;
+  EXPECT_TRUE(says(d, "463 of the places it left held by a standing object, 0 seen empty")) << d.reason;
+}
+
 TEST(Decision, AShiftWithNothingSeenOfItsPlacesNeedsMoreThanTheRegistration) {
   ClusterEvidence e = leadingCar();
   e.swept_observed = e.swept_vacated = e.arrival_observed = e.arrival_vacated = 0;

@@ -222,6 +222,16 @@ TEST(GeneratedScenes, ATruckAlongsideIsRemovedAndTheParkedCarsItHidesAreKept) {
   }
 }
 
+// At 0.5 s the truck overtaking a parked car stands beside where the car is in A: the car's part
+// registered onto it, 6 m/s, and where it arrived nothing stood in A, but none of the 818 places
+// it left was seen empty in B, where the car still stands (all its 5,900 points removed before).
+TEST(GeneratedScenes, AParkedCarPairedWithTheTruckPassingItIsKeptByThePlacesItLeft) {
+  const auto [removed, points] =
+      removedInScenario("truck-hiding-parked", 3, "hdl-64e", 0.5, "parked-right-1");
+  ASSERT_GT(points, 5000);
+  EXPECT_LT(removed, 0.02);
+}
+
 // On a VLP-16 (rows 2 deg apart) a cyclist 10 m away moves 0.4 to 0.5 m in 0.1 s, little more
 // than the visibility margin: the other frame's return on the ray through the strip it left is
 // the cyclist itself. That strip, matched along the ray with no point within the match tolerance,

@@ -32,6 +32,11 @@ std::vector<Evidence> matchedWithin(const Cloud& cloud, const Indices& members, 
   return evidence;
 }
 
+// No point of the other frame belongs to a standing object other than the partner.
+double nothingStands(int, const Eigen::Vector3f&) {
+  return 0;
+}
+
 }  // namespace
 
 // A car following the ego, 1.9 m nearer in B: its bumper face of A reached the windscreen face of
@@ -90,8 +95,9 @@ TEST(Tracking, ClustersApartAreAlsoRegisteredFromTheSidesOfTheirExtents) {
 
 // A face 0.35 m on in the other frame's registration: each place it left is seen in the other
 // frame. Where the point seen there is the face itself, standing, the place counts as seen
-// still; where it is a point nearer the moved face than the place (the object itself, seen a
-// little short of where the registration put it), the place is no evidence either way.
+// still, and as held where that point is another standing object's; where it is a point nearer
+// the moved face than the place (the object itself, seen a little short of where the
+// registration put it), the place is no evidence either way.
 TEST(Tracking, APlaceLeftCountsAsSeenStillOnlyWhereStandingExplainsWhatIsSeenThere) {
   Cloud a;
   const Indices face = addFace(a, 10.f, -1.f, 0.f);
@@ -102,14 +108,21 @@ TEST(Tracking, APlaceLeftCountsAsSeenStillOnlyWhereStandingExplainsWhatIsSeenThe
   Cloud standing;
   const Indices standingFace = addFace(standing, 10.f, -1.f, 0.f);
   const SweptPoints still = sweptPoints(a, face, matched, {}, face, shift, shift, tolerance, tolerance,
-                                        standing, PointIndex(standing, standingFace));
+                                        standing, PointIndex(standing, standingFace), nothingStands);
   EXPECT_EQ(still.observed, static_cast<int>(face.size()));
   EXPECT_EQ(still.vacated, 0);
+  EXPECT_EQ(still.held, 0.0);
+  // The same places, where the face seen standing there is another object than the partner.
+  const SweptPoints held =
+      sweptPoints(a, face, matched, {}, face, shift, shift, tolerance, tolerance, standing,
+                  PointIndex(standing, standingFace), [](int, const Eigen::Vector3f&) { return 1.0; });
+  EXPECT_EQ(held.observed, static_cast<int>(face.size()));
+  EXPECT_EQ(held.held, static_cast<double>(face.size()));
 
   Cloud moved;
   const Indices movedFace = addFace(moved, 10.2f, -1.f, 0.f);
   const SweptPoints itself = sweptPoints(a, face, matched, {}, face, shift, shift, tolerance, tolerance,
-                                         moved, PointIndex(moved, movedFace));
+                                         moved, PointIndex(moved, movedFace), nothingStands);
   EXPECT_EQ(itself.observed, 0);
 }
 
@@ -129,11 +142,12 @@ TEST(Tracking, AFaceSlidingAlongItselfLessThanTheToleranceLeavesPlacesBeyondTheC
   const std::vector<Evidence> matched(face.size(), Evidence::Matched);
   const std::vector<Evidence> fine = matchedWithin(a, face, otherPoints, coverage);
 
-  EXPECT_EQ(sweptPoints(a, face, matched, {}, face, shift, shift, tolerance, tolerance, moved, otherPoints)
+  EXPECT_EQ(sweptPoints(a, face, matched, {}, face, shift, shift, tolerance, tolerance, moved, otherPoints,
+                        nothingStands)
                 .observed,
             0);
-  const SweptPoints left =
-      sweptPoints(a, face, matched, fine, face, shift, shift, coverage, tolerance, moved, otherPoints);
+  const SweptPoints left = sweptPoints(a, face, matched, fine, face, shift, shift, coverage, tolerance, moved,
+                                       otherPoints, nothingStands);
   const int strip = 3 * 21;  // the columns at y = -0.9, -0.85 and -0.8, 21 rows each
   EXPECT_EQ(left.observed, strip);
   EXPECT_EQ(left.vacated, strip);
@@ -154,7 +168,8 @@ TEST(Tracking, AFaceMovingAcrossItselfLessThanTheToleranceLeavesNoPlace) {
   const std::vector<Evidence> matched(face.size(), Evidence::Matched);
   const std::vector<Evidence> fine = matchedWithin(a, face, otherPoints, coverage);
   const Eigen::Vector3f slide = Eigen::Vector3f::Zero();  // none along the face
-  EXPECT_EQ(sweptPoints(a, face, matched, fine, face, shift, slide, coverage, tolerance, moved, otherPoints)
+  EXPECT_EQ(sweptPoints(a, face, matched, fine, face, shift, slide, coverage, tolerance, moved, otherPoints,
+                        nothingStands)
                 .observed,
             0);
 }
@@ -177,14 +192,14 @@ TEST(Tracking, APlaceFilledByAPartMovingWithTheClusterIsNoSignItStayed) {
   constexpr float tolerance = 0.3f;
   const std::vector<Evidence> evidence = matchedWithin(a, window, otherPoints, tolerance);
 
-  const SweptPoints alone =
-      sweptPoints(a, window, evidence, {}, window, shift, shift, tolerance, tolerance, b, otherPoints);
+  const SweptPoints alone = sweptPoints(a, window, evidence, {}, window, shift, shift, tolerance, tolerance,
+                                        b, otherPoints, nothingStands);
   EXPECT_EQ(alone.observed, static_cast<int>(window.size()));
   EXPECT_LT(alone.vacated, alone.observed * 3 / 4);
   Indices carried = window;
   carried.insert(carried.end(), bumper.begin(), bumper.end());
-  const SweptPoints together =
-      sweptPoints(a, window, evidence, {}, carried, shift, shift, tolerance, tolerance, b, otherPoints);
+  const SweptPoints together = sweptPoints(a, window, evidence, {}, carried, shift, shift, tolerance,
+                                           tolerance, b, otherPoints, nothingStands);
   EXPECT_GT(together.observed, 0);
   EXPECT_EQ(together.vacated, together.observed);
 }

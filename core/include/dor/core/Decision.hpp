@@ -25,10 +25,12 @@ struct ClusterEvidence {
   double reverse_error = 0;  // m, |forward + backward translation|: 0 when both agree
   double reverse_aligned_share = 0;  // the partner's points its registration back aligned, [0, 1]
   Eigen::Vector2f face_normal = Eigen::Vector2f::Zero();  // of a thin cluster (a face), else zero
-  // The observed points its registered translation leaves behind, and of those the vacated; the
-  // same for its partner's points, where it arrived, when the two chose each other.
+  // The observed points its registered translation leaves behind, of those the vacated and the
+  // held (seen at a standing object's point, not its partner's); the same for its partner's
+  // points, where it arrived, when the two chose each other.
   int swept_observed = 0, swept_vacated = 0;
   int arrival_observed = 0, arrival_vacated = 0;
+  double swept_held = 0, arrival_held = 0;  // each place as far as its holder was registered standing
 
   double gap = 0.1;  // s between the frames
   // m, the smallest shift measurable here: the sampling at the cluster's range, the registration
@@ -77,5 +79,9 @@ ClusterDecision decideCluster(const ClusterEvidence& evidence, const DecisionPar
 // With `trackedMotionCounts`, few vacated is no evidence against it (an object sliding along
 // itself or moving less than the match tolerance leaves few).
 Cue vacatedCue(const ClusterEvidence& evidence, const EvidenceParams& params, bool trackedMotionCounts);
+
+// How far a registration that aligned `share` of its points is trusted: not at all below
+// motion.min_aligned_share - 0.25, fully from min_aligned_share, linear between.
+double alignmentTrust(double share, const MotionParams& params);
 
 }  // namespace dor

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "dor/core/Frame.hpp"
@@ -76,6 +77,9 @@ int nearestSimilarCluster(const std::vector<Indices>& clusters, const std::vecto
                           const std::vector<char>& candidate, const Eigen::Vector3f& centroid,
                           std::size_t points, double maxShift, const TrackingParams& params);
 
+// The cluster of each of `points` points: its index in `clusters`, -1 where none holds it.
+std::vector<int> clusterOfPoints(const std::vector<Indices>& clusters, std::size_t points);
+
 // Pairs each cluster of `self` with the cluster of `other` that holds most of its points in
 // place, else with the nearest one of similar size within `maxShift`, and registers it there.
 std::vector<ClusterTrack> trackClusters(const ClusteredFrame& self, const ClusteredFrame& other,
@@ -126,6 +130,7 @@ Eigen::Matrix4d backgroundCorrection(const std::vector<ClusterTrack>& a, const s
 struct SweptPoints {
   int observed = 0;  // matched or vacated
   int vacated = 0;
+  double held = 0;  // matched by a standing object's point, each as far as `standsThere` weighs it
 };
 // `evidence` holds one entry per member, as judged at the match `tolerance`. A face sliding along
 // itself by less than that still leaves its trailing samples: where the caller found that `slide`
@@ -135,10 +140,13 @@ struct SweptPoints {
 // entries count. A matched place counts only where the nearest point of the other frame
 // there (`otherPoints`, of `otherCloud`) is nearer the place than the moved `carried` points: one
 // nearer them is the object itself, seen a little short of where the registration put it, no sign
-// that it stayed.
+// that it stayed. A matched place counts as held as far as `standsThere(point, place)`, in [0, 1],
+// says that point of the other frame seen there is a standing object's other than the partner:
+// the cluster is still there.
 SweptPoints sweptPoints(const Cloud& cloud, const Indices& members, const std::vector<Evidence>& evidence,
                         const std::vector<Evidence>& fineEvidence, const Indices& carried,
                         const Eigen::Vector3f& translation, const Eigen::Vector3f& slide, float coverage,
-                        float tolerance, const Cloud& otherCloud, const PointIndex& otherPoints);
+                        float tolerance, const Cloud& otherCloud, const PointIndex& otherPoints,
+                        const std::function<double(int, const Eigen::Vector3f&)>& standsThere);
 
 }  // namespace dor
